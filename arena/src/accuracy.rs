@@ -5,7 +5,7 @@
 //! all 4,520 reachable non-terminal positions (minimax); connect-four on Pons' six benchmark
 //! sets (`shared/data/connect4/`), with the outcome-preserving moves found by the solver.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use rzero_engine::Action;
@@ -94,6 +94,27 @@ pub fn connect4_set(dir: &Path, file: &str, limit: usize) -> Result<ProblemSet<C
         name: label,
         problems,
     })
+}
+
+/// Pons' sets named in `names` (all six, easiest first, when empty), the first `positions` of
+/// each, from `data` or else `shared/data/connect4` found upwards from here.
+pub fn connect4_sets(
+    data: Option<PathBuf>,
+    names: &[String],
+    positions: usize,
+) -> Result<Vec<ProblemSet<Connect4>>, String> {
+    let dir = data
+        .or_else(connect4_data_dir)
+        .ok_or("Pons' connect-four sets not found (shared/data/connect4); pass --data DIR")?;
+    let names: Vec<&str> = if names.is_empty() {
+        CONNECT4_SETS.iter().map(|(f, _)| *f).collect()
+    } else {
+        names.iter().map(String::as_str).collect()
+    };
+    names
+        .iter()
+        .map(|name| connect4_set(&dir, name, positions))
+        .collect()
 }
 
 /// How a player did on a set.

@@ -238,6 +238,15 @@ impl GameChoice {
         }
     }
 
+    /// The board side: the Go board's, 3 for tic-tac-toe, 7 (columns) for connect-four.
+    pub fn size(&self) -> usize {
+        match self {
+            GameChoice::TicTacToe => 3,
+            GameChoice::Connect4 => 7,
+            GameChoice::Go(config) => config.size,
+        }
+    }
+
     /// Runs `task` on this game's start position.
     pub fn run<T: GameTask>(&self, task: T) -> T::Output {
         match self {

@@ -7,13 +7,13 @@
 //! is `RUN_DIR/plots/ladder/strength.png`, drawn by the self-play plots with the ladder's Elo
 //! (relative to the first checkpoint) in place of the run's own.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use rzero_engine::network::checkpoint::{CheckpointMeta, read_meta};
-use rzero_selfplay::metrics::{self, IterationMetrics};
+use rzero_selfplay::metrics::IterationMetrics;
 use rzero_selfplay::plot::plot_records;
 use rzero_selfplay::rundir::RunDir;
 
+use crate::checkpoints::{self, Checkpoint, every_nth};
 use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
 use crate::ratings::{rate, ratings_table};
@@ -34,6 +34,8 @@ pub struct LadderOptions {
     pub openings: usize,
     /// Games at once.
     pub concurrency: usize,
+    /// Rate every `every`-th checkpoint (in iteration order) and the latest; 1 = all.
+    pub every: usize,
     /// Show a progress bar.
     pub progress: bool,
 }
@@ -51,16 +53,10 @@ pub struct LadderReport {
     pub matches: MatchReport,
 }
 
-/// A checkpoint of the run.
-struct Checkpoint {
-    dir: PathBuf,
-    meta: CheckpointMeta,
-}
-
 /// Runs the ladder; errors are one line.
 pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
     let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
-    let checkpoints = list_checkpoints(&run.checkpoints_dir())?;
+    let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let first = &checkpoints[0].meta;
     let game = GameChoice::from_config(&first.game, &first.game_config)?;
     let mut texts: Vec<String> = checkpoints
@@ -102,29 +98,6 @@ fn default_refs(game: &GameChoice) -> Vec<String> {
     refs
 }
 
-/// Every checkpoint directory (with its metadata) under `dir`, in name order.
-fn list_checkpoints(dir: &Path) -> Result<Vec<Checkpoint>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let mut dirs: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("meta.json").is_file())
-        .filter(|p| {
-            !p.file_name()
-                .is_some_and(|n| n.to_string_lossy().starts_with('.'))
-        })
-        .collect();
-    dirs.sort();
-    if dirs.is_empty() {
-        return Err(format!("{} holds no checkpoints yet", dir.display()));
-    }
-    dirs.into_iter()
-        .map(|dir| {
-            let meta = read_meta(&dir).map_err(|e| e.to_string())?;
-            Ok(Checkpoint { dir, meta })
-        })
-        .collect()
-}
-
 /// Neighbouring checkpoints, every checkpoint against every reference, neighbouring references.
 /// Checkpoints are players `0..checkpoints`, references follow.
 pub fn ladder_pairings(checkpoints: usize, refs: usize) -> Vec<(usize, usize)> {
@@ -145,22 +118,11 @@ fn plot(
     report: &MatchReport,
 ) -> Result<Vec<PathBuf>, String> {
     let ratings = rate(&report.records, None)?;
-    let metrics = metrics::read(&run.metrics_jsonl()).map_err(|e| e.to_string())?;
-    let records: Vec<IterationMetrics> = checkpoints
-        .iter()
+    let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)?
+        .into_iter()
         .zip(players)
-        .filter_map(|(c, p)| {
-            let elo = ratings.get(&p.text)?.elo;
-            let iteration = c.meta.iteration;
-            let mut m = metrics
-                .iter()
-                .find(|m| m.iteration == iteration)
-                .cloned()
-                .unwrap_or(IterationMetrics {
-                    iteration,
-                    ..IterationMetrics::default()
-                });
-            m.elo = Some(elo);
+        .filter_map(|(mut m, p)| {
+            m.elo = Some(ratings.get(&p.text)?.elo);
             Some(m)
         })
         .collect();

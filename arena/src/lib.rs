@@ -15,9 +15,11 @@
 //!
 //! Matches and play ([`cli`] holds what the two binaries share):
 //! - [`schedule`], [`openings`], [`runner`], [`matches`]: who plays whom, random openings, one
-//!   game, a whole match; [`ladder`]: rating every checkpoint of a self-play run;
+//!   game, a whole match; [`ladder`]: rating every checkpoint of a self-play run
+//!   ([`checkpoints`] lists them);
 //! - [`session`]: a person against the engine in the terminal;
-//! - [`accuracy`]: the share of optimal moves on solved positions.
+//! - [`accuracy`]: the share of optimal moves on solved positions; [`curve`]: that share for a
+//!   run's checkpoints against training core-hours.
 
 #![warn(missing_docs)]
 
@@ -26,7 +28,9 @@ mod mle;
 mod normal;
 
 pub mod accuracy;
+pub mod checkpoints;
 pub mod cli;
+pub mod curve;
 pub mod elo;
 pub mod games;
 pub mod gtp;

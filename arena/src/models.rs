@@ -7,6 +7,7 @@
 //! ```text
 //! ShippedModel {
 //!     game: "connect4",
+//!     size: 7,
 //!     name: "NAME",
 //!     meta: include_bytes!("../models/NAME/meta.json"),
 //!     weights: include_bytes!("../models/NAME/model.safetensors"),
@@ -21,11 +22,15 @@ use std::path::PathBuf;
 
 use rzero_engine::network::checkpoint::{META_FILE, WEIGHTS_FILE, fnv1a};
 
+use crate::games::GameChoice;
+
 /// A checkpoint compiled into the binary.
 #[derive(Clone, Copy, Debug)]
 pub struct ShippedModel {
     /// The game it plays (`Game::NAME`).
     pub game: &'static str,
+    /// The board it plays on ([`GameChoice::size`]): the Go board side, fixed for the others.
+    pub size: usize,
     /// A short name, unique in the registry.
     pub name: &'static str,
     /// The checkpoint's `meta.json`.
@@ -39,6 +44,7 @@ pub struct ShippedModel {
 /// The shipped models, strongest first within each game.
 pub const MODELS: &[ShippedModel] = &[ShippedModel {
     game: "tictactoe",
+    size: 3,
     name: "tictactoe",
     meta: include_bytes!("../models/tictactoe/meta.json"),
     weights: include_bytes!("../models/tictactoe/model.safetensors"),
@@ -49,9 +55,11 @@ pub const MODELS: &[ShippedModel] = &[ShippedModel {
 /// model ships: measured 600,000 connect-four simulations in 1.1 s, 20,000 on 9x9 Go in 0.4 s.
 const MCTS_FALLBACK: [(&str, u32); 2] = [("connect4", 500_000), ("go", 40_000)];
 
-/// The strongest shipped model for `game`.
-pub fn strongest(game: &str) -> Option<&'static ShippedModel> {
-    MODELS.iter().find(|m| m.game == game)
+/// The strongest shipped model for `game` on its board.
+pub fn strongest(game: &GameChoice) -> Option<&'static ShippedModel> {
+    MODELS
+        .iter()
+        .find(|m| m.game == game.name() && m.size == game.size())
 }
 
 /// Writes `model`'s files into a directory of the temporary folder (once per weights hash)
@@ -73,17 +81,17 @@ pub fn unpack(model: &ShippedModel) -> Result<PathBuf, String> {
 
 /// The spec of the strongest player `play` offers for `game`: the strongest shipped model, else
 /// perfect play where it is instant (tic-tac-toe), else rollout UCT at about a second a move.
-pub fn default_player(game: &str) -> Result<String, String> {
+pub fn default_player(game: &GameChoice) -> Result<String, String> {
     if let Some(model) = strongest(game) {
         let dir = unpack(model)?;
         return Ok(format!("az:{}:{}", dir.display(), model.options));
     }
-    if game == "tictactoe" {
+    if matches!(game, GameChoice::TicTacToe) {
         return Ok("solver".into());
     }
     let sims = MCTS_FALLBACK
         .iter()
-        .find(|(g, _)| *g == game)
+        .find(|(g, _)| *g == game.name())
         .map_or(10_000, |&(_, s)| s);
     Ok(format!("mcts:sims={sims}"))
 }

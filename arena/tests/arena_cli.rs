@@ -76,8 +76,9 @@ fn network_players_load_checkpoints_and_run_directories() {
 #[test]
 fn ladder_rates_checkpoints_and_charts_them() {
     let dir = tempfile::tempdir().unwrap();
-    let run = fake_run(&TicTacToe::default(), dir.path(), &[0, 5]);
-    for it in [0, 5] {
+    let iterations = [0, 5, 10, 15];
+    let run = fake_run(&TicTacToe::default(), dir.path(), &iterations);
+    for it in iterations {
         let metrics = rzero_selfplay::metrics::IterationMetrics {
             iteration: it,
             core_hours: 0.1 * (it + 1) as f64,
@@ -86,19 +87,60 @@ fn ladder_rates_checkpoints_and_charts_them() {
         rzero_selfplay::metrics::append(&run.join("metrics.jsonl"), &metrics).unwrap();
     }
     let run_arg = run.to_str().unwrap();
+    // Every second checkpoint and the latest: iterations 0, 10 and 15, in two neighbour
+    // pairings and three against `random`.
     let args = [
-        "ladder", run_arg, "--games", "2", "--sims", "8", "--refs", "random",
+        "ladder", run_arg, "--games", "2", "--sims", "8", "--refs", "random", "--every", "2",
     ];
     let result = arena(&args);
     let text = stdout(&result);
     assert!(result.status.success(), "{}", stderr(&result));
-    assert!(text.contains("ladder: 6 games played"), "{text}");
+    assert!(text.contains("ladder: 10 games played"), "{text}");
     assert!(text.contains("iter-000000:sims=8 (fixed at 0)"), "{text}");
-    assert!(text.contains("iter-000005:sims=8"), "{text}");
+    assert!(text.contains("iter-000010:sims=8"), "{text}");
+    assert!(text.contains("iter-000015:sims=8"), "{text}");
+    assert!(!text.contains("iter-000005"), "{text}");
     assert!(run.join("plots/ladder/strength.png").is_file(), "{text}");
     assert!(run.join("ladder.jsonl").is_file());
     let again = stdout(&arena(&args));
-    assert!(again.contains("0 games played, 6 already"), "{again}");
+    assert!(again.contains("0 games played, 10 already"), "{again}");
+}
+
+#[test]
+fn curve_scores_each_checkpoint_raw_and_searched_and_charts_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = fake_run(&TicTacToe::default(), dir.path(), &[0, 5]);
+    let run_arg = run.to_str().unwrap();
+    let result = arena(&["curve", run_arg, "--sims", "4"]);
+    let text = stdout(&result);
+    assert!(result.status.success(), "{}", stderr(&result));
+    // A header, then raw and searched rows for both checkpoints.
+    let rows: Vec<&str> = text
+        .lines()
+        .take_while(|l| !l.starts_with("csv:"))
+        .collect();
+    assert_eq!(rows.len(), 5, "{text}");
+    assert!(
+        rows[1].trim_start().starts_with('0') && rows[1].contains("raw"),
+        "{text}"
+    );
+    assert!(
+        rows[4].trim_start().starts_with('5') && rows[4].contains("sims=4"),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(run.join("accuracy.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 5, "{csv}");
+    assert!(csv.lines().skip(1).all(|l| l.contains(",4520,")), "{csv}");
+    for chart in ["raw.png", "search.png"] {
+        assert!(run.join("plots/accuracy").join(chart).is_file(), "{text}");
+    }
+    // A folder without checkpoints is refused in one line.
+    let empty = dir.path().join("empty");
+    std::fs::create_dir_all(empty.join("checkpoints")).unwrap();
+    std::fs::write(empty.join("state.json"), "{}\n").unwrap();
+    let result = arena(&["curve", empty.to_str().unwrap()]);
+    assert!(!result.status.success());
+    assert_eq!(stderr(&result).lines().count(), 1, "{}", stderr(&result));
 }
 
 #[test]

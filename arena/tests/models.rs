@@ -46,7 +46,7 @@ impl GameTask for Check {
 }
 
 fn game_of(model: &ShippedModel) -> GameChoice {
-    GameChoice::new(model.game, None, None).unwrap()
+    GameChoice::new(model.game, Some(model.size), None).unwrap()
 }
 
 #[test]
@@ -61,15 +61,17 @@ fn every_shipped_model_loads_fits_its_game_and_beats_random() {
 fn play_uses_the_strongest_model_in_the_terminal_and_over_gtp() {
     for model in MODELS
         .iter()
-        .filter(|m| strongest(m.game).unwrap().name == m.name)
+        .filter(|m| strongest(&game_of(m)).unwrap().name == m.name)
     {
-        let spec = default_player(model.game).unwrap();
+        let spec = default_player(&game_of(model)).unwrap();
         assert!(spec.starts_with("az:"), "{spec}");
         assert!(spec.ends_with(model.options), "{spec}");
 
-        let result = play(&["--game", model.game], "help\nquit\n");
+        let size = model.size.to_string();
+        let game = ["--game", model.game, "--size", &size];
+        let result = play(&game, "help\nquit\n");
         assert!(result.status.success(), "{}", stderr(&result));
-        let result = play(&["--gtp", "--game", model.game], "genmove b\nquit\n");
+        let result = play(&[&["--gtp"], &game[..]].concat(), "genmove b\nquit\n");
         assert!(result.status.success(), "{}", stderr(&result));
         let text = stdout(&result);
         assert!(
@@ -77,5 +79,17 @@ fn play_uses_the_strongest_model_in_the_terminal_and_over_gtp() {
             "{}: {text}",
             model.name
         );
+    }
+}
+
+#[test]
+fn a_model_serves_only_its_own_board() {
+    for size in 5..=9 {
+        let game = GameChoice::new("go", Some(size), None).unwrap();
+        let spec = default_player(&game).unwrap();
+        match strongest(&game) {
+            Some(model) => assert!(spec.ends_with(model.options) && model.size == size),
+            None => assert!(spec.starts_with("mcts:"), "{size}x{size}: {spec}"),
+        }
     }
 }

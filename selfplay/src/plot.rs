@@ -39,7 +39,7 @@ pub enum PlotError {
 
 /// One line on a chart.
 struct Series {
-    name: &'static str,
+    name: String,
     color: RGBColor,
     points: Vec<(f64, f64)>,
 }
@@ -69,6 +69,37 @@ pub fn plot_records(records: &[IterationMetrics], dir: &Path) -> Result<Vec<Path
     let strength = dir.join("strength.png");
     write_png(&strength, (1400, 1000), |area| draw_strength(area, records))?;
     Ok(vec![losses, strength])
+}
+
+/// Colours of [`line_chart`]'s lines, in order.
+const PALETTE: [RGBColor; 8] = [
+    RED,
+    BLUE,
+    GREEN,
+    MAGENTA,
+    CYAN,
+    BLACK,
+    RGBColor(255, 140, 0),
+    RGBColor(128, 128, 128),
+];
+
+/// Draws one chart of named lines (colours in a fixed order) into the PNG `path`; `y_range`
+/// fixes the y axis, else it spans the data.
+pub fn line_chart(
+    path: &Path,
+    (title, x_desc, y_desc): (&str, &str, &str),
+    lines: &[(String, Vec<(f64, f64)>)],
+    y_range: Option<Range<f64>>,
+) -> Result<(), PlotError> {
+    register_font();
+    let series: Vec<Series> = lines
+        .iter()
+        .zip(PALETTE.iter().cycle())
+        .map(|((name, points), &color)| series(name, color, points.clone()))
+        .collect();
+    write_png(path, (1000, 600), |area| {
+        panel(area, title, x_desc, y_desc, &series, y_range)
+    })
 }
 
 fn register_font() {
@@ -155,9 +186,9 @@ fn iteration(r: &IterationMetrics) -> f64 {
     r.iteration as f64
 }
 
-fn series(name: &'static str, color: RGBColor, points: Vec<(f64, f64)>) -> Series {
+fn series(name: &str, color: RGBColor, points: Vec<(f64, f64)>) -> Series {
     Series {
-        name,
+        name: name.to_string(),
         color,
         points,
     }
@@ -231,7 +262,7 @@ fn panel(
                 color.stroke_width(2),
             ))
             .map_err(|e| e.to_string())?
-            .label(s.name)
+            .label(&s.name)
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
         drawn = true;
     }

@@ -3,18 +3,18 @@
 //! ```text
 //! arena --game G [--size N] [--komi K] --players SPEC SPEC... --out RESULTS.jsonl [options]
 //! arena ratings RESULTS.jsonl... [--anchor NAME]
-//! arena ladder RUN_DIR [--games N] [--sims N] [--refs SPEC...]
+//! arena ladder RUN_DIR [--games N] [--sims N] [--refs SPEC...] [--every N]
 //! arena accuracy --game tictactoe|connect4 --players SPEC... [--sets SET,..] [--positions N]
+//! arena curve RUN_DIR [--every N] [--sims N] [--sets SET,..] [--positions N]
 //! ```
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use rzero_arena::accuracy::{
-    CONNECT4_SETS, ProblemSet, Score, connect4_data_dir, connect4_set, score, tictactoe_set,
-};
+use rzero_arena::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
 use rzero_arena::cli::{fail, parse_or_exit};
+use rzero_arena::curve::{CurveOptions, run_curve, table};
 use rzero_arena::games::ArenaGame;
 use rzero_arena::games::GameChoice;
 use rzero_arena::ladder::{LadderOptions, run_ladder};
@@ -109,6 +109,28 @@ enum Command {
         #[arg(long)]
         data: Option<PathBuf>,
     },
+    /// A run's learning curve: the share of optimal moves of its checkpoints (raw policy and
+    /// search) on solved positions, against training core-hours (table, CSV and charts).
+    Curve {
+        /// The run directory (tic-tac-toe or connect-four).
+        run: PathBuf,
+        /// Measure every N-th checkpoint only (the latest always).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        every: u64,
+        /// Simulations per move of the searching player.
+        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(1..))]
+        sims: u32,
+        /// Connect-four: the sets, comma-separated (default: all six, easiest first).
+        #[arg(long, value_delimiter = ',')]
+        sets: Vec<String>,
+        /// Connect-four: the first this many positions of each set.
+        #[arg(long, default_value_t = 100)]
+        positions: usize,
+        /// Connect-four: the folder of the sets (default: shared/data/connect4, looked for
+        /// upwards from here).
+        #[arg(long)]
+        data: Option<PathBuf>,
+    },
     /// The ratings table of results files.
     Ratings {
         /// Results files (JSON lines), merged.
@@ -137,6 +159,9 @@ enum Command {
         /// Games played at once.
         #[arg(long, default_value_t = 1)]
         concurrency: usize,
+        /// Rate every N-th checkpoint only (the latest always).
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+        every: u64,
     },
 }
 
@@ -151,6 +176,7 @@ fn main() -> ExitCode {
             refs,
             openings,
             concurrency,
+            every,
         }) => ladder(LadderOptions {
             run,
             games,
@@ -158,6 +184,7 @@ fn main() -> ExitCode {
             refs,
             openings,
             concurrency,
+            every: every as usize,
             progress: true,
         }),
         Some(Command::Accuracy {
@@ -167,6 +194,22 @@ fn main() -> ExitCode {
             positions,
             data,
         }) => accuracy(&game, &players, &sets, positions, data),
+        Some(Command::Curve {
+            run,
+            every,
+            sims,
+            sets,
+            positions,
+            data,
+        }) => curve(CurveOptions {
+            run,
+            every: every as usize,
+            sims,
+            sets,
+            positions,
+            data,
+            progress: true,
+        }),
         None => play(cli.play),
     };
     match result {
@@ -228,21 +271,7 @@ fn accuracy(
     let specs = parse_all(players).map_err(|e| e.to_string())?;
     match game {
         "tictactoe" => score_all(&specs, &[tictactoe_set()?]),
-        "connect4" => {
-            let dir = data.or_else(connect4_data_dir).ok_or(
-                "Pons' connect-four sets not found (shared/data/connect4); pass --data DIR",
-            )?;
-            let names: Vec<&str> = if sets.is_empty() {
-                CONNECT4_SETS.iter().map(|(f, _)| *f).collect()
-            } else {
-                sets.iter().map(String::as_str).collect()
-            };
-            let solved = names
-                .iter()
-                .map(|name| connect4_set(&dir, name, positions))
-                .collect::<Result<Vec<_>, _>>()?;
-            score_all(&specs, &solved)
-        }
+        "connect4" => score_all(&specs, &connect4_sets(data, sets, positions)?),
         other => Err(format!(
             "accuracy needs solved positions: tictactoe or connect4, not {other}"
         )),
@@ -260,6 +289,14 @@ fn score_all<G: ArenaGame>(
             println!("{}", result.line());
         }
     }
+    Ok(())
+}
+
+fn curve(options: CurveOptions) -> Result<(), String> {
+    let report = run_curve(&options)?;
+    print!("{}", table(&report.points));
+    println!("csv: {}", report.csv.display());
+    print_charts(&report.plots);
     Ok(())
 }
 
@@ -281,11 +318,16 @@ fn ladder(options: LadderOptions) -> Result<(), String> {
         report.results.display()
     );
     print!("{}", report.table);
-    match &report.plots {
+    print_charts(&report.plots);
+    Ok(())
+}
+
+/// Names the charts written, or says on stderr why there are none.
+fn print_charts(plots: &Result<Vec<PathBuf>, String>) {
+    match plots {
         Ok(files) => files
             .iter()
             .for_each(|f| println!("chart: {}", f.display())),
         Err(e) => eprintln!("arena: no chart: {e}"),
     }
-    Ok(())
 }

@@ -82,7 +82,7 @@ fn run(cli: Cli) -> Result<(), String> {
     let game = GameChoice::new(&cli.game, cli.size, cli.komi)?;
     let text = match cli.player {
         Some(text) => text,
-        None => default_player(game.name())?,
+        None => default_player(&game)?,
     };
     let spec: PlayerSpec = text
         .parse()
