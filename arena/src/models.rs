@@ -42,14 +42,24 @@ pub struct ShippedModel {
 }
 
 /// The shipped models, strongest first within each game.
-pub const MODELS: &[ShippedModel] = &[ShippedModel {
-    game: "tictactoe",
-    size: 3,
-    name: "tictactoe",
-    meta: include_bytes!("../models/tictactoe/meta.json"),
-    weights: include_bytes!("../models/tictactoe/model.safetensors"),
-    options: "sims=400",
-}];
+pub const MODELS: &[ShippedModel] = &[
+    ShippedModel {
+        game: "tictactoe",
+        size: 3,
+        name: "tictactoe",
+        meta: include_bytes!("../models/tictactoe/meta.json"),
+        weights: include_bytes!("../models/tictactoe/model.safetensors"),
+        options: "sims=400",
+    },
+    ShippedModel {
+        game: "connect4",
+        size: 7,
+        name: "connect4",
+        meta: include_bytes!("../models/connect4/meta.json"),
+        weights: include_bytes!("../models/connect4/model.safetensors"),
+        options: "sims=10000",
+    },
+];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no
 /// model ships: measured 600,000 connect-four simulations in 1.1 s, 20,000 on 9x9 Go in 0.4 s.

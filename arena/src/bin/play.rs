@@ -1,7 +1,7 @@
 //! `play`: a person plays the engine in the terminal, or the engine speaks GTP (`--gtp`).
 //!
-//! With no arguments: connect-four against the strongest player available (a shipped model, or
-//! rollout UCT at about a second a move until one ships). Works over a plain pipe: when stdin
+//! With no arguments: connect-four against the strongest player available (the shipped model;
+//! for boards without one, rollout UCT at about a second a move). Works over a plain pipe: when stdin
 //! is not a terminal each input line is echoed, so a transcript reads well.
 
 use std::io::{self, IsTerminal};
