@@ -59,6 +59,14 @@ pub const MODELS: &[ShippedModel] = &[
         weights: include_bytes!("../models/connect4/model.safetensors"),
         options: "sims=10000",
     },
+    ShippedModel {
+        game: "go",
+        size: 7,
+        name: "go7",
+        meta: include_bytes!("../models/go7/meta.json"),
+        weights: include_bytes!("../models/go7/model.safetensors"),
+        options: "sims=3200",
+    },
 ];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no
