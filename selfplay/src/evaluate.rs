@@ -15,6 +15,8 @@ use rzero_engine::search::{Budget, SearchConfig};
 use rzero_engine::{Evaluator, Game, Status};
 use rzero_games::connect4::{Connect4, Solver};
 
+use crate::opening::random_opening;
+
 /// Random plies that open each pair of match games (the pair swaps colours), so deterministic
 /// players do not replay one game.
 const OPENING_PLIES: usize = 2;
@@ -53,7 +55,7 @@ pub fn match_score<G: Game>(
     let mut opening = game.clone();
     for g in 0..games {
         if g % 2 == 0 {
-            opening = random_opening(game, rng);
+            opening = random_opening(game, OPENING_PLIES, rng);
         }
         let a_first = g % 2 == 0;
         let status = if a_first {
@@ -73,24 +75,6 @@ pub fn match_score<G: Game>(
     } else {
         points / games as f64
     })
-}
-
-/// `OPENING_PLIES` random plies from `game` (fewer if the game would end).
-fn random_opening<G: Game>(game: &G, rng: &mut SmallRng) -> G {
-    let mut position = game.clone();
-    let mut buf = Vec::new();
-    for _ in 0..OPENING_PLIES {
-        let mut next = position.clone();
-        match position.random_action(rng, &mut buf) {
-            Some(action) => next.play(action),
-            None => break,
-        }
-        if next.status().is_over() {
-            break;
-        }
-        position = next;
-    }
-    position
 }
 
 /// Plays `start` out with `mover` to move first, both bots told every move.

@@ -3,7 +3,8 @@
 //!
 //! Every move draws a full search (with root noise, recorded as a training sample) with
 //! probability `full_search_fraction`, else a cheap one (no noise, not recorded): KataGo's
-//! playout-cap randomization. Trees are reused between moves.
+//! playout-cap randomization. Trees are reused between moves. A game may start after a few
+//! random plies (`random_opening_plies`).
 
 use std::ops::Range;
 
@@ -13,6 +14,7 @@ use rzero_engine::search::{Algorithm, Dirichlet, Search, SearchConfig, SearchErr
 use rzero_engine::{Evaluator, Game, Player, Status, legal_mask};
 
 use crate::config::{SearchKind, SearchSection};
+use crate::opening::random_opening;
 use crate::replay::Sample;
 use crate::timed::{EvalStats, Timed};
 
@@ -27,6 +29,8 @@ pub struct PlaySettings {
     pub full_fraction: f64,
     /// Plies played at temperature 1 (then 0).
     pub temperature_plies: usize,
+    /// Most random plies (uniformly 0..=N per game) before a game's first search.
+    pub random_opening_plies: usize,
 }
 
 impl PlaySettings {
@@ -71,6 +75,7 @@ impl PlaySettings {
             cheap,
             full_fraction: s.full_search_fraction,
             temperature_plies: s.temperature_plies,
+            random_opening_plies: s.random_opening_plies,
         }
     }
 }
@@ -106,14 +111,24 @@ struct Slot {
 }
 
 impl Slot {
-    fn new(id: u64) -> Slot {
+    /// Game `id`, starting from `start` (which counts in its plies).
+    fn new<G: Game>(id: u64, start: &G) -> Slot {
         Slot {
             id,
             full: false,
-            plies: 0,
+            plies: start.ply() as u64,
             pending: Vec::new(),
         }
     }
+}
+
+/// The start of a new game: `game` after a random number of random plies.
+fn game_start<G: Game>(game: &G, settings: &PlaySettings, rng: &mut SmallRng) -> G {
+    if settings.random_opening_plies == 0 {
+        return game.clone(); // leaves the random stream as it was without openings
+    }
+    let plies = rng.random_range(0..=settings.random_opening_plies);
+    random_opening(game, plies, rng)
 }
 
 /// Plays the games `ids` from `game`, split over one thread per evaluator, `parallel` games in
@@ -184,8 +199,9 @@ fn play_thread<G: Game, E: Evaluator<G>>(
     let mut searches = Vec::new();
     let mut slots = Vec::new();
     for id in next.by_ref().take(parallel) {
-        let mut search = Search::new(game.clone(), settings.full)?;
-        let mut slot = Slot::new(id);
+        let start = game_start(game, settings, &mut rng);
+        let mut search = Search::new(start.clone(), settings.full)?;
+        let mut slot = Slot::new(id, &start);
         begin_move(&mut search, &mut slot, settings, &mut rng)?;
         searches.push(search);
         slots.push(slot);
@@ -207,8 +223,9 @@ fn play_thread<G: Game, E: Evaluator<G>>(
                 records.push(record);
                 match next.next() {
                     Some(id) => {
-                        searches[i].set_root(game.clone())?;
-                        slots[i] = Slot::new(id);
+                        let start = game_start(game, settings, &mut rng);
+                        slots[i] = Slot::new(id, &start);
+                        searches[i].set_root(start)?;
                     }
                     None => {
                         searches.swap_remove(i);

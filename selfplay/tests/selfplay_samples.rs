@@ -116,3 +116,27 @@ fn gumbel_samples_with_a_network_follow_the_rules() {
         assert!(zs.windows(2).all(|w| w[0] == -w[1]), "{zs:?}");
     }
 }
+
+#[test]
+fn random_openings_are_played_but_not_recorded() {
+    let game = Connect4::default();
+    let section = SearchSection {
+        random_opening_plies: 3,
+        ..search_section(SearchKind::Puct, 1.0)
+    };
+    let records = play(&game, &section, vec![UniformEvaluator::new()], 24);
+    check(&game, &records, false);
+    let mut starts = Vec::new();
+    for r in &records {
+        // Every searched move is recorded (full fraction 1), so the samples are the game
+        // after its opening, ply by ply.
+        let start = r.samples[0].ply;
+        assert_eq!(u64::from(start) + r.samples.len() as u64, r.plies);
+        starts.push(start);
+    }
+    assert!(starts.iter().all(|&s| s <= 3), "{starts:?}");
+    assert!(
+        starts.contains(&0) && starts.iter().any(|&s| s > 0),
+        "{starts:?}"
+    );
+}

@@ -107,6 +107,10 @@ pub struct SearchSection {
     pub dirichlet_weight: f64,
     /// Plies played with temperature 1 (moves drawn in proportion to visits); then temperature 0.
     pub temperature_plies: usize,
+    /// Each self-play game starts after a uniformly drawn 0..=N uniformly random plies (not
+    /// recorded), so the network also sees positions its own play avoids; 0 turns this off.
+    #[serde(default)]
+    pub random_opening_plies: usize,
     /// Actions sampled at the root by Gumbel search.
     pub gumbel_m: usize,
     /// Gumbel `c_visit` of the completed-Q transform.
