@@ -25,7 +25,8 @@ const CONNECT4_POSITIONS: usize = 100;
 /// Positions per network call when scoring solved positions.
 const CHUNK: usize = 256;
 
-/// A searching player of `net` with `search` (noise and temperature off).
+/// A searching player of `net` with `search` (noise and temperature off, the MCTS-solver on,
+/// as in the rollout reference).
 pub fn net_bot<G: Game>(
     net: InferenceNet,
     game: &G,
@@ -37,6 +38,7 @@ pub fn net_bot<G: Game>(
         budget: Budget::simulations(simulations.max(1) as u32),
         root_noise: false,
         temperature: 0.0,
+        solver: true,
         ..search
     };
     MctsBot::new("net", config, evaluator).map_err(|e| e.to_string())

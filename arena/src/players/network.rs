@@ -94,6 +94,9 @@ pub fn az_bot<G: Game>(
         time: settings.time,
     };
     config.leaves_per_batch = LEAVES_PER_BATCH;
+    // Exact results propagate as in the rollout players (`mcts`), so a network player never
+    // misses a forced win or walks into a proven loss that its search has seen.
+    config.solver = true;
     config.seed = settings.seed;
     let bot = MctsBot::new("az", config, evaluator).map_err(|e| e.to_string())?;
     Ok(Box::new(bot))
