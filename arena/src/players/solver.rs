@@ -21,7 +21,9 @@ fn shared() -> &'static Mutex<Solver> {
     SOLVER.get_or_init(|| Mutex::new(Solver::new()))
 }
 
-/// Plays uniformly among the moves that keep the best outcome (win, else draw), seeded.
+/// Plays uniformly among the moves that keep the best outcome (win, else draw), seeded; in a
+/// lost position, among the moves that lose slowest, so that a fallible opponent must still
+/// find the win.
 #[derive(Debug)]
 pub struct Connect4Solver {
     rng: SmallRng,
@@ -54,7 +56,12 @@ fn solve(game: &Connect4) -> (Vec<usize>, f32) {
     let best = solver.outcome_actions(game);
     let mut child = *game;
     child.play(best[0]);
-    (best, value_against(solver.solve_outcome(&child)))
+    let value = value_against(solver.solve_outcome(&child));
+    if value < 0.0 {
+        // Every move loses: the exact scores tell which lose last.
+        return (solver.best_actions(game), value);
+    }
+    (best, value)
 }
 
 impl Bot<Connect4> for Connect4Solver {
@@ -75,5 +82,36 @@ impl Bot<Connect4> for Connect4Solver {
             top: best.iter().map(|&a| (a, share)).collect(),
             pv: vec![action],
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The position after `moves` (columns 1-7).
+    fn position(moves: &str) -> Connect4 {
+        let mut game = Connect4::default();
+        for m in moves.split_whitespace() {
+            let action = game.parse_action(m).unwrap();
+            game.play(action);
+        }
+        game
+    }
+
+    #[test]
+    fn a_lost_solver_plays_the_slowest_loss() {
+        // First to move, lost: column 4 holds out longest (Pons score -4), every other move
+        // loses far sooner (-16).
+        let game = position("5 2 4 6 4 4 2 4 5 4");
+        let scores = Solver::new().analyze(&game);
+        let playable: Vec<i32> = scores.iter().flatten().copied().collect();
+        let (worst, best) = (playable.iter().min(), playable.iter().max());
+        assert!(best < Some(&0) && worst < best, "{scores:?}");
+        for seed in 0..8 {
+            let decision = Connect4Solver::new(seed).choose(&game).unwrap();
+            assert_eq!(scores[decision.action], best.copied(), "seed {seed}");
+            assert_eq!(decision.value, Some(-1.0));
+        }
     }
 }
