@@ -7,6 +7,7 @@
 //! - [`search`]: Monte Carlo tree search (UCT, PUCT, Gumbel) over any game;
 //! - [`evaluators`]: network-free evaluators (uniform priors, random rollouts);
 //! - [`minimax`]: the exact solver of small games;
+//! - [`opening`]: random opening lines for matches and self-play;
 //! - [`bot`]: one interface for everything that picks moves;
 //! - [`td`]: the tabular TD(0) learner, a baseline for small games;
 //! - [`zobrist`]: compile-time Zobrist keys for position hashes.
@@ -19,6 +20,7 @@ pub mod game;
 pub mod minimax;
 #[cfg(feature = "network")]
 pub mod network;
+pub mod opening;
 pub mod search;
 pub mod symmetry;
 pub mod td;

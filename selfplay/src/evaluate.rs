@@ -15,7 +15,7 @@ use rzero_engine::search::{Budget, SearchConfig};
 use rzero_engine::{Evaluator, Game, Status};
 use rzero_games::connect4::{Connect4, Solver};
 
-use crate::opening::random_opening;
+use rzero_engine::opening::random_opening;
 
 /// Random plies that open each pair of match games (the pair swaps colours), so deterministic
 /// players do not replay one game.

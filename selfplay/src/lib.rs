@@ -11,7 +11,6 @@
 //! - [`training_loop`]: the self-play and training step itself, built on [`play_games`]
 //!   (batched self-play), [`learn`] (gradient steps), [`evaluate`] (matches, solved positions)
 //!   and [`timed`] (network time);
-//! - [`opening`]: random opening plies (matches, self-play diversity);
 //! - [`td0`]: the tabular TD(0) baseline (`--method td0`);
 //! - [`app`]: the commands behind the command line, and [`error`] their error.
 
@@ -23,7 +22,6 @@ pub mod evaluate;
 mod hash;
 pub mod learn;
 pub mod metrics;
-pub mod opening;
 pub mod play_games;
 pub mod plot;
 pub mod progress;

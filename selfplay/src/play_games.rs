@@ -14,9 +14,9 @@ use rzero_engine::search::{Algorithm, Dirichlet, Search, SearchConfig, SearchErr
 use rzero_engine::{Evaluator, Game, Player, Status, legal_mask};
 
 use crate::config::{SearchKind, SearchSection};
-use crate::opening::random_opening;
 use crate::replay::Sample;
 use crate::timed::{EvalStats, Timed};
+use rzero_engine::opening::random_opening;
 
 /// How every self-play move is searched.
 #[derive(Clone, Copy, Debug, PartialEq)]
