@@ -11,11 +11,10 @@ use rand::seq::index;
 use rzero_engine::bot::{Bot, BotError, MctsBot};
 use rzero_engine::minimax::Minimax;
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator};
+use rzero_engine::opening::random_opening;
 use rzero_engine::search::{Budget, SearchConfig};
 use rzero_engine::{Evaluator, Game, Status};
 use rzero_games::connect4::{Connect4, Solver};
-
-use rzero_engine::opening::random_opening;
 
 /// Random plies that open each pair of match games (the pair swaps colours), so deterministic
 /// players do not replay one game.

@@ -10,13 +10,13 @@ use std::ops::Range;
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
+use rzero_engine::opening::random_opening;
 use rzero_engine::search::{Algorithm, Dirichlet, Search, SearchConfig, SearchError, SearchPool};
 use rzero_engine::{Evaluator, Game, Player, Status, legal_mask};
 
 use crate::config::{SearchKind, SearchSection};
 use crate::replay::Sample;
 use crate::timed::{EvalStats, Timed};
-use rzero_engine::opening::random_opening;
 
 /// How every self-play move is searched.
 #[derive(Clone, Copy, Debug, PartialEq)]
