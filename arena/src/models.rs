@@ -57,7 +57,8 @@ pub const MODELS: &[ShippedModel] = &[
         name: "connect4",
         meta: include_bytes!("../models/connect4/meta.json"),
         weights: include_bytes!("../models/connect4/model.safetensors"),
-        options: "sims=10000",
+        // Averaging over the mirror lifts c4g from 90.5% to 98.0% against 10x UCT (README).
+        options: "sims=10000,sym=average",
     },
     ShippedModel {
         game: "go",
