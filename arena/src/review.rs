@@ -129,6 +129,8 @@ fn review_game<G: Judged>(
     let mut game = G::default();
     let mut review = GameReview::default();
     let texts = &record.moves; // the opening included
+    // After a move that keeps a win, every reply loses: the judge need not look.
+    let mut lost = false;
     for (ply, text) in texts.iter().enumerate() {
         if game.status().is_over() {
             return Err(format!("{}: move after the end of the game", where_(ply)));
@@ -142,6 +144,10 @@ fn review_game<G: Judged>(
         if ply >= from_ply.max(record.opening.len()) {
             let side = mover(record, ply);
             review.judged[side as usize] += 1;
+            if std::mem::take(&mut lost) {
+                game.play(action);
+                continue;
+            }
             let outcomes = G::move_outcomes(judge, &game)?;
             let kept = outcomes
                 .iter()
@@ -152,6 +158,7 @@ fn review_game<G: Judged>(
                 .iter()
                 .find(|&&(a, _)| a == action)
                 .map_or(Outcome::Loss, |&(_, o)| o);
+            lost = got == Outcome::Win;
             if got < kept {
                 let best = outcomes.iter().filter(|&&(_, o)| o == kept);
                 review.mistakes.push(Mistake {
