@@ -57,7 +57,7 @@ pub const MODELS: &[ShippedModel] = &[
         name: "connect4",
         meta: include_bytes!("../models/connect4/meta.json"),
         weights: include_bytes!("../models/connect4/model.safetensors"),
-        // Averaging over the mirror lifts c4g from 90.5% to 98.0% against 10x UCT (README).
+        // Averaging over the mirror: 98.0% instead of 90.5% against 10x UCT at 400 sims (README).
         options: "sims=10000,sym=average",
     },
     ShippedModel {

@@ -128,10 +128,9 @@ fn review_game<G: Judged>(
     };
     let mut game = G::default();
     let mut review = GameReview::default();
-    let texts = &record.moves; // the opening included
     // After a move that keeps a win, every reply loses: the judge need not look.
     let mut lost = false;
-    for (ply, text) in texts.iter().enumerate() {
+    for (ply, text) in record.moves.iter().enumerate() {
         if game.status().is_over() {
             return Err(format!("{}: move after the end of the game", where_(ply)));
         }
@@ -144,37 +143,52 @@ fn review_game<G: Judged>(
         if ply >= from_ply.max(record.opening.len()) {
             let side = mover(record, ply);
             review.judged[side as usize] += 1;
-            if std::mem::take(&mut lost) {
-                game.play(action);
-                continue;
-            }
-            let outcomes = G::move_outcomes(judge, &game)?;
-            let kept = outcomes
-                .iter()
-                .map(|&(_, o)| o)
-                .max()
-                .unwrap_or(Outcome::Loss);
-            let got = outcomes
-                .iter()
-                .find(|&&(a, _)| a == action)
-                .map_or(Outcome::Loss, |&(_, o)| o);
-            lost = got == Outcome::Win;
-            if got < kept {
-                let best = outcomes.iter().filter(|&&(_, o)| o == kept);
-                review.mistakes.push(Mistake {
-                    player: name(record, side).to_string(),
-                    ply: ply + 1,
-                    line: texts[..ply].to_vec(),
-                    played: text.to_string(),
-                    kept,
-                    got,
-                    best: best.map(|&(a, _)| game.action_name(a)).collect(),
-                });
+            if !std::mem::take(&mut lost) {
+                let Verdict { got, kept, best } = judge_move(judge, &game, action)?;
+                lost = got == Outcome::Win;
+                if got < kept {
+                    review.mistakes.push(Mistake {
+                        player: name(record, side).to_string(),
+                        ply: ply + 1,
+                        line: record.moves[..ply].to_vec(), // the opening included
+                        played: text.to_string(),
+                        kept,
+                        got,
+                        best,
+                    });
+                }
             }
         }
         game.play(action);
     }
     Ok(review)
+}
+
+/// What one move kept, for its mover.
+struct Verdict {
+    /// The outcome class after the move.
+    got: Outcome,
+    /// The best class the mover could keep.
+    kept: Outcome,
+    /// The moves that keep `kept`, when the move did not (empty otherwise).
+    best: Vec<String>,
+}
+
+/// Judges `action` in `game`.
+fn judge_move<G: Judged>(
+    judge: &mut G::Judge,
+    game: &G,
+    action: Action,
+) -> Result<Verdict, String> {
+    let outcomes = G::move_outcomes(judge, game)?;
+    let kept = outcomes.iter().map(|m| m.1).max().unwrap_or(Outcome::Loss);
+    let got = outcomes
+        .iter()
+        .find(|m| m.0 == action)
+        .map_or(Outcome::Loss, |m| m.1);
+    let keeping = outcomes.iter().filter(|m| got < kept && m.1 == kept);
+    let best = keeping.map(|m| game.action_name(m.0)).collect();
+    Ok(Verdict { got, kept, best })
 }
 
 /// What the review found for one player.
