@@ -17,7 +17,7 @@ use crate::Config;
 use crate::error::Error;
 use crate::metrics;
 use crate::progress::Progress;
-use crate::replay::{ChunkSpec, ReplayWindow, Sample, write_chunk};
+use crate::replay::{ChunkSpec, ReplayWindow, Sample, read_header, write_chunk};
 use crate::rundir::{RunDir, RunState, checkpoint_name};
 use crate::seed::{self, Stream};
 use crate::training_loop::{IterationReport, TrainError, Trainer};
@@ -95,6 +95,8 @@ pub struct IterationContext<'a, G: Game> {
     pub progress: &'a Progress,
     /// The latest checkpoint before this iteration, if any.
     pub previous_checkpoint: Option<&'a Path>,
+    /// Samples the previous iteration added to the window (0 for the first).
+    pub previous_samples: u64,
     run: &'a RunDir,
     stored: Option<u64>,
 }
@@ -155,6 +157,7 @@ pub fn drive<G: Game, S: Step<G>>(
         progress.println(&format!("selfplay: warning: {warning}"));
     }
     let mut previous = run.state_checkpoint(state)?;
+    let mut previous_samples = last_chunk_samples(run, state.iteration);
     let mut ran = 0;
     while !budget.is_spent(state.iteration, state.wall_seconds) {
         let started = Instant::now();
@@ -170,11 +173,13 @@ pub fn drive<G: Game, S: Step<G>>(
             window: &mut window,
             progress,
             previous_checkpoint: previous.as_deref(),
+            previous_samples,
             run,
             stored: None,
         };
         let report = step.run_iteration(&mut ctx)?;
         let stored = ctx.stored.unwrap_or(0);
+        previous_samples = stored;
         let seconds = started.elapsed().as_secs_f64();
         let record = advance(state, config, report, stored, seconds);
         metrics::append(&run.metrics_jsonl(), &record)?;
@@ -187,6 +192,14 @@ pub fn drive<G: Game, S: Step<G>>(
         ran += 1;
     }
     Ok(ran)
+}
+
+/// Samples in the chunk of the iteration before `next`; 0 when there is none or it is unreadable
+/// (the window skips such a chunk too).
+fn last_chunk_samples(run: &RunDir, next: u64) -> u64 {
+    next.checked_sub(1)
+        .and_then(|i| read_header(&run.chunk_path(i)).ok())
+        .map_or(0, |h| h.samples)
 }
 
 /// Moves the in-memory state past an iteration and completes its metrics record.

@@ -24,7 +24,7 @@ use rzero_engine::{Game, Player, Status};
 use crate::config::{Config, Optimizer};
 use crate::driver::IterationContext;
 use crate::evaluate::{match_score, net_bot, optimal_share};
-use crate::learn::{diagnose, draw_batch, train_steps};
+use crate::learn::{Diagnostics, MeanLosses, diagnose, draw_batch, train_steps};
 use crate::metrics::IterationMetrics;
 use crate::play_games::{PlaySettings, Played, play_games};
 use crate::seed::Stream;
@@ -148,23 +148,39 @@ impl<G: Game> Trainer<G> {
         })
     }
 
-    /// Runs one iteration.
+    /// Runs one iteration: self-play, training on the window with the new games, evaluation.
+    /// With `selfplay.overlap_training`, training on the window as it was runs beside
+    /// self-play, and the new games join the window afterwards.
     pub fn run_iteration(
         &mut self,
         ctx: &mut IterationContext<'_, G>,
     ) -> Result<IterationReport, TrainError> {
         self.iteration = ctx.iteration;
-        let started = Instant::now();
-        let played = self.self_play(ctx)?;
-        let selfplay_seconds = started.elapsed().as_secs_f64();
+        let ((played, selfplay_seconds), trained) = if ctx.config.selfplay.overlap_training {
+            let steps = ctx.config.training.steps_for(ctx.previous_samples as usize);
+            let (trainer, best, shared) = (&mut self.trainer, &self.best, &*ctx);
+            let (played, trained) = std::thread::scope(|scope| {
+                let training = scope.spawn(move || train(trainer, shared, steps));
+                let played = self_play(best, shared);
+                (
+                    played,
+                    training.join().expect("the training thread panicked"),
+                )
+            });
+            (played?, Some(trained?))
+        } else {
+            (self_play(&self.best, ctx)?, None)
+        };
         let mut metrics = game_metrics(&played, ctx.config, selfplay_seconds);
         let plies = played.games.iter().map(|g| g.plies).sum();
         let samples: Vec<_> = played.games.into_iter().flat_map(|g| g.samples).collect();
-        let new_samples = samples.len();
+        let steps = ctx.config.training.steps_for(samples.len());
         ctx.store_samples(samples)?;
-        let started = Instant::now();
-        self.train(ctx, new_samples, &mut metrics)?;
-        metrics.train_seconds = Some(started.elapsed().as_secs_f64());
+        let trained = match trained {
+            Some(trained) => trained,
+            None => train(&mut self.trainer, ctx, steps)?,
+        };
+        trained.record(&mut metrics);
         let started = Instant::now();
         if ctx.config.evaluation.is_due(ctx.iteration) {
             self.evaluate(ctx, &mut metrics)?;
@@ -173,94 +189,6 @@ impl<G: Game> Trainer<G> {
         }
         metrics.eval_seconds = Some(started.elapsed().as_secs_f64());
         Ok(IterationReport { metrics, plies })
-    }
-
-    /// Plays this iteration's games with the self-play network.
-    fn self_play(&self, ctx: &IterationContext<'_, G>) -> Result<Played, TrainError> {
-        let config = ctx.config;
-        let mut rng = ctx.rng(Stream::SelfPlay);
-        let evaluators = (0..config.selfplay.threads.max(1))
-            .map(|_| {
-                let options = EvalOptions {
-                    symmetry: if config.replay.symmetries {
-                        SymmetryUse::Random
-                    } else {
-                        SymmetryUse::Identity
-                    },
-                    seed: rng.random(),
-                    ..EvalOptions::default()
-                };
-                NetEvaluator::new(self.best.clone(), ctx.game, options)
-            })
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| TrainError::Network(e.0))?;
-        let games = config.selfplay.games_per_iteration as u64;
-        let first = ctx.iteration << 32;
-        let (finished, positions) = (AtomicU64::new(0), AtomicU64::new(0));
-        let progress = ctx.progress;
-        let on_game = |samples: usize| {
-            let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
-            let seen = positions.fetch_add(samples as u64, Ordering::Relaxed) + samples as u64;
-            progress.games(done, seen);
-        };
-        let settings = PlaySettings::new(&config.search);
-        let seed = rng.random();
-        let parallel = config.selfplay.parallel_games;
-        let played = play_games(
-            ctx.game,
-            &settings,
-            first..first + games,
-            parallel,
-            evaluators,
-            seed,
-            &on_game,
-        )?;
-        Ok(played)
-    }
-
-    /// Trains on the window and records losses and diagnostics.
-    fn train(
-        &mut self,
-        ctx: &mut IterationContext<'_, G>,
-        new_samples: usize,
-        metrics: &mut IterationMetrics,
-    ) -> Result<(), TrainError> {
-        let training = &ctx.config.training;
-        let lr = training.learning_rate_at(ctx.iteration);
-        self.set_learning_rate(lr)?;
-        let mut rng = ctx.rng(Stream::Training);
-        let progress = ctx.progress;
-        let steps = training.steps_for(new_samples);
-        let report = |m: &crate::learn::MeanLosses| progress.losses(m.total, m.value, m.policy);
-        let losses = train_steps(
-            &mut self.trainer,
-            ctx.window,
-            &mut rng,
-            training,
-            ctx.symmetries,
-            steps,
-            report,
-        )
-        .map_err(|e| TrainError::Network(e.0))?;
-        metrics.learning_rate = Some(lr);
-        if let Some(l) = losses {
-            metrics.loss_total = Some(l.total);
-            metrics.loss_value = Some(l.value);
-            metrics.loss_policy = Some(l.policy);
-        }
-        if let Some(batch) = draw_batch(ctx.window, &mut rng, training, ctx.symmetries) {
-            let d = diagnose(&self.trainer.network(), &batch);
-            metrics.policy_entropy = Some(d.entropy);
-            metrics.value_accuracy = Some(d.value_accuracy);
-        }
-        Ok(())
-    }
-
-    /// Moves the optimizer to learning rate `lr`, keeping its state.
-    fn set_learning_rate(&mut self, lr: f64) -> Result<(), TrainError> {
-        self.trainer
-            .set_learning_rate(lr)
-            .map_err(|e| TrainError::Network(e.to_string()))
     }
 
     /// Scores the new network against the previous checkpoint, UCT and the solver; applies
@@ -320,6 +248,107 @@ impl<G: Game> Trainer<G> {
             .save_checkpoint(dir, &self.game, self.iteration, self.config_hash.clone())
             .map_err(checkpoint_error(dir))
     }
+}
+
+/// Plays an iteration's games with `net`; returns them and the seconds they took.
+fn self_play<G: Game>(
+    net: &InferenceNet,
+    ctx: &IterationContext<'_, G>,
+) -> Result<(Played, f64), TrainError> {
+    let started = Instant::now();
+    let config = ctx.config;
+    let mut rng = ctx.rng(Stream::SelfPlay);
+    let evaluators = (0..config.selfplay.threads.max(1))
+        .map(|_| {
+            let options = EvalOptions {
+                symmetry: if config.replay.symmetries {
+                    SymmetryUse::Random
+                } else {
+                    SymmetryUse::Identity
+                },
+                seed: rng.random(),
+                ..EvalOptions::default()
+            };
+            NetEvaluator::new(net.clone(), ctx.game, options)
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| TrainError::Network(e.0))?;
+    let games = config.selfplay.games_per_iteration as u64;
+    let first = ctx.iteration << 32;
+    let (finished, positions) = (AtomicU64::new(0), AtomicU64::new(0));
+    let progress = ctx.progress;
+    let on_game = |samples: usize| {
+        let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
+        let seen = positions.fetch_add(samples as u64, Ordering::Relaxed) + samples as u64;
+        progress.games(done, seen);
+    };
+    let settings = PlaySettings::new(&config.search);
+    let seed = rng.random();
+    let parallel = config.selfplay.parallel_games;
+    let played = play_games(
+        ctx.game,
+        &settings,
+        first..first + games,
+        parallel,
+        evaluators,
+        seed,
+        &on_game,
+    )?;
+    Ok((played, started.elapsed().as_secs_f64()))
+}
+
+/// What an iteration's training did.
+struct Trained {
+    learning_rate: f64,
+    losses: Option<MeanLosses>,
+    diagnostics: Option<Diagnostics>,
+    seconds: f64,
+}
+
+impl Trained {
+    fn record(&self, metrics: &mut IterationMetrics) {
+        metrics.learning_rate = Some(self.learning_rate);
+        metrics.train_seconds = Some(self.seconds);
+        if let Some(l) = self.losses {
+            metrics.loss_total = Some(l.total);
+            metrics.loss_value = Some(l.value);
+            metrics.loss_policy = Some(l.policy);
+        }
+        if let Some(d) = self.diagnostics {
+            metrics.policy_entropy = Some(d.entropy);
+            metrics.value_accuracy = Some(d.value_accuracy);
+        }
+    }
+}
+
+/// Runs `steps` gradient steps on the window at this iteration's learning rate, then measures
+/// the network's policy entropy and value accuracy on one more batch.
+fn train<G: Game>(
+    trainer: &mut rzero_engine::network::Trainer,
+    ctx: &IterationContext<'_, G>,
+    steps: usize,
+) -> Result<Trained, TrainError> {
+    let started = Instant::now();
+    let training = &ctx.config.training;
+    let learning_rate = training.learning_rate_at(ctx.iteration);
+    trainer
+        .set_learning_rate(learning_rate)
+        .map_err(|e| TrainError::Network(e.to_string()))?;
+    let mut rng = ctx.rng(Stream::Training);
+    let (window, symmetries, progress) = (&*ctx.window, ctx.symmetries, ctx.progress);
+    let report = |m: &MeanLosses| progress.losses(m.total, m.value, m.policy);
+    let losses = train_steps(
+        trainer, window, &mut rng, training, symmetries, steps, report,
+    )
+    .map_err(|e| TrainError::Network(e.0))?;
+    let diagnostics = draw_batch(window, &mut rng, training, symmetries)
+        .map(|batch| diagnose(&trainer.network(), &batch));
+    Ok(Trained {
+        learning_rate,
+        losses,
+        diagnostics,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 /// The game counts, outcome split and self-play throughput of `played`.

@@ -23,6 +23,8 @@ struct FakeStep {
     fail_at: Option<u64>,
     /// (iteration, window length before storing).
     windows: Vec<(u64, usize)>,
+    /// `ctx.previous_samples` of each iteration.
+    previous: Vec<u64>,
 }
 
 impl<G: Game> Step<G> for FakeStep {
@@ -34,6 +36,7 @@ impl<G: Game> Step<G> for FakeStep {
             return Err(TrainError::Network("fake failure".into()));
         }
         self.windows.push((ctx.iteration, ctx.window.len()));
+        self.previous.push(ctx.previous_samples);
         let seed = ctx.rng(Stream::SelfPlay).random();
         let samples = common::random_samples(ctx.game, 3, seed);
         let plies = samples.len() as u64;
@@ -135,6 +138,9 @@ fn iterations_leave_chunks_checkpoints_state_and_metrics() {
     let sizes: Vec<usize> = step.windows.iter().map(|w| w.1).collect();
     assert_eq!(sizes[0], 0);
     assert!(sizes.windows(2).all(|w| w[0] < w[1]));
+    // Each iteration is told how many samples the one before stored.
+    let stored: Vec<u64> = records.iter().map(|r| r.samples).collect();
+    assert_eq!(step.previous, [0, stored[0], stored[1]]);
 }
 
 #[test]
@@ -150,6 +156,11 @@ fn a_resumed_run_rebuilds_its_window_and_continues() {
         step.windows[0],
         (3, samples),
         "all earlier samples are back in the window"
+    );
+    let records = metrics::read(&session.run.metrics_jsonl()).unwrap();
+    assert_eq!(
+        step.previous[0], records[2].samples,
+        "the previous iteration's count is read back from its chunk"
     );
     assert_eq!(session.run.read_state().unwrap().iteration, 5);
     let mut done = resume(dir.path(), 5);

@@ -1,6 +1,7 @@
 //! End to end through the real `selfplay` binary: a tiny tic-tac-toe run is killed (SIGKILL)
 //! once its first checkpoint is in place, resumed with `--resume`, and finishes with complete
-//! metrics and checkpoints; the run directory refuses another game.
+//! metrics and checkpoints; the run directory refuses another game. A run that trains beside
+//! self-play trains each iteration on the samples up to the one before, also after a resume.
 
 mod common;
 
@@ -107,4 +108,46 @@ fn a_killed_run_resumes_and_finishes() {
         .unwrap();
     assert!(!over.status.success());
     assert!(String::from_utf8_lossy(&over.stderr).contains("--resume"));
+}
+
+#[test]
+fn an_overlapped_run_trains_on_the_previous_iterations_samples_across_a_resume() {
+    let dir = common::tempdir();
+    let run = dir.path().join("run");
+    let text =
+        common::TINY_TICTACTOE.replace("[selfplay]\n", "[selfplay]\noverlap_training = true\n");
+    let config = common::write_file(dir.path(), "overlap.toml", &text);
+    let start = selfplay()
+        .args(["--game", "tictactoe", "--iterations", "2", "--out"])
+        .arg(&run)
+        .arg("--config")
+        .arg(&config)
+        .output()
+        .unwrap();
+    assert!(
+        start.status.success(),
+        "{}",
+        String::from_utf8_lossy(&start.stderr)
+    );
+    let resumed = selfplay()
+        .arg("--resume")
+        .arg(&run)
+        .args(["--iterations", &ITERATIONS.to_string()])
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+
+    let records = metrics::read(&RunDir::open(&run).unwrap().metrics_jsonl()).unwrap();
+    assert_eq!(records.len(), ITERATIONS as usize);
+    // Iteration 0 has nothing to train on yet; every later one trains on its predecessor's
+    // samples, iteration 2 (the first after the resume) on those read back from chunk 1.
+    assert_eq!(records[0].loss_total, None);
+    assert!(records.iter().all(|r| r.train_seconds.is_some()));
+    for r in &records[1..] {
+        assert!(r.loss_total.is_some_and(f64::is_finite), "{r:?}");
+    }
 }

@@ -85,6 +85,7 @@ fn base(name: GameKind, size: usize) -> Config {
             games_per_iteration: 100,
             parallel_games: 32,
             threads: 2,
+            overlap_training: false,
         },
         evaluation: EvaluationSection {
             every: 5,

@@ -265,6 +265,12 @@ pub struct SelfPlaySection {
     pub parallel_games: usize,
     /// Worker threads.
     pub threads: usize,
+    /// Train while the games are played instead of after them, on a thread of its own, so no
+    /// core idles during training. Self-play then uses a network one iteration older: iteration
+    /// i trains on the samples up to i - 1 (as many steps as i - 1's samples ask for), and its
+    /// own games join the window afterwards.
+    #[serde(default)]
+    pub overlap_training: bool,
 }
 
 /// `[evaluation]`: how strength is measured.
