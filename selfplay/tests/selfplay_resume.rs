@@ -19,6 +19,13 @@ fn selfplay() -> Command {
     Command::new(env!("CARGO_BIN_EXE_selfplay"))
 }
 
+/// Runs `command` to its end and checks that it succeeded.
+fn succeeds(command: &mut Command) {
+    let out = command.output().expect("selfplay starts");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+}
+
 /// Starts the run and kills it as soon as `latest` names a checkpoint; returns the iterations
 /// the state recorded at the kill.
 fn start_and_kill(run: &Path, config: &Path) -> u64 {
@@ -117,28 +124,18 @@ fn an_overlapped_run_trains_on_the_previous_iterations_samples_across_a_resume()
     let text =
         common::TINY_TICTACTOE.replace("[selfplay]\n", "[selfplay]\noverlap_training = true\n");
     let config = common::write_file(dir.path(), "overlap.toml", &text);
-    let start = selfplay()
-        .args(["--game", "tictactoe", "--iterations", "2", "--out"])
-        .arg(&run)
-        .arg("--config")
-        .arg(&config)
-        .output()
-        .unwrap();
-    assert!(
-        start.status.success(),
-        "{}",
-        String::from_utf8_lossy(&start.stderr)
+    succeeds(
+        selfplay()
+            .args(["--game", "tictactoe", "--iterations", "2", "--out"])
+            .arg(&run)
+            .arg("--config")
+            .arg(&config),
     );
-    let resumed = selfplay()
-        .arg("--resume")
-        .arg(&run)
-        .args(["--iterations", &ITERATIONS.to_string()])
-        .output()
-        .unwrap();
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
+    succeeds(
+        selfplay()
+            .arg("--resume")
+            .arg(&run)
+            .args(["--iterations", &ITERATIONS.to_string()]),
     );
 
     let records = metrics::read(&RunDir::open(&run).unwrap().metrics_jsonl()).unwrap();
