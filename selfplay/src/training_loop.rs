@@ -174,11 +174,14 @@ impl<G: Game> Trainer<G> {
         let mut metrics = game_metrics(&played, ctx.config, selfplay_seconds);
         let plies = played.games.iter().map(|g| g.plies).sum();
         let samples: Vec<_> = played.games.into_iter().flat_map(|g| g.samples).collect();
-        let steps = ctx.config.training.steps_for(samples.len());
+        let new_samples = samples.len();
         ctx.store_samples(samples)?;
         let trained = match trained {
             Some(trained) => trained,
-            None => train(&mut self.trainer, ctx, steps)?,
+            None => {
+                let steps = ctx.config.training.steps_for(new_samples);
+                train(&mut self.trainer, ctx, steps)?
+            }
         };
         trained.record(&mut metrics);
         let started = Instant::now();
