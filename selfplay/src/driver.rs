@@ -40,17 +40,13 @@ impl Budget {
         }
     }
 
-    /// Whether a run that has completed `iterations` in `wall_seconds` is done. A time budget
-    /// is spent once one more iteration, as long as the run's mean so far, would overrun it: a
-    /// 2-hour run then ends within 2 hours instead of one iteration after.
-    pub fn is_spent(&self, iterations: u64, wall_seconds: f64) -> bool {
-        let next = if iterations > 0 {
-            wall_seconds / iterations as f64
-        } else {
-            0.0
-        };
-        self.iterations.is_some_and(|n| iterations >= n)
-            || self.seconds.is_some_and(|s| wall_seconds + next >= s)
+    /// Whether a run in `state` is done. A time budget is spent once one more iteration, as long
+    /// as the slowest of the recent ones ([`RunState::expected_iteration_seconds`]), would
+    /// overrun it: a 2-hour run then ends within 2 hours instead of one iteration after.
+    pub fn is_spent(&self, state: &RunState) -> bool {
+        let next = state.expected_iteration_seconds();
+        self.iterations.is_some_and(|n| state.iteration >= n)
+            || self.seconds.is_some_and(|s| state.wall_seconds + next >= s)
     }
 }
 
@@ -159,7 +155,7 @@ pub fn drive<G: Game, S: Step<G>>(
     let mut previous = run.state_checkpoint(state)?;
     let mut previous_samples = last_chunk_samples(run, state.iteration);
     let mut ran = 0;
-    while !budget.is_spent(state.iteration, state.wall_seconds) {
+    while !budget.is_spent(state) {
         let started = Instant::now();
         let i = state.iteration;
         window.set_capacity(config.replay.window_size(i));
@@ -184,7 +180,7 @@ pub fn drive<G: Game, S: Step<G>>(
         let record = advance(state, config, report, stored, seconds);
         metrics::append(&run.metrics_jsonl(), &record)?;
         metrics::sync_csv(&run.metrics_jsonl(), &run.metrics_csv())?;
-        let last = budget.is_spent(state.iteration, state.wall_seconds);
+        let last = budget.is_spent(state);
         if last || config.training.is_checkpoint(i) {
             previous = Some(checkpoint(run, step, state, i)?);
         }
@@ -214,8 +210,7 @@ fn advance(
     state.iteration += 1;
     state.total_games += report.metrics.games;
     state.total_samples += samples;
-    state.wall_seconds += seconds;
-    state.core_seconds += seconds * threads;
+    state.add_iteration_time(seconds, threads);
     let mut record = metrics::IterationMetrics {
         iteration: state.iteration - 1,
         iteration_seconds: seconds,
@@ -279,22 +274,54 @@ fn checkpoint<G: Game, S: Step<G>>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rundir::RECENT_ITERATIONS;
+
+    /// A state after the iterations of `seconds`, the budget's view of a run.
+    fn after(seconds: &[f64]) -> RunState {
+        let config = Config::preset(crate::config::GameKind::TicTacToe, None).unwrap();
+        let mut state = RunState::new(&config);
+        for &s in seconds {
+            state.iteration += 1;
+            state.add_iteration_time(s, 2.0);
+        }
+        state
+    }
 
     #[test]
     fn budget_zero_means_unlimited() {
-        assert!(!Budget::new(0, 0.0).is_spent(1_000_000, 1e9));
-        assert!(Budget::new(3, 0.0).is_spent(3, 0.0));
-        assert!(!Budget::new(3, 0.0).is_spent(2, 1e9));
-        assert!(Budget::new(0, 1.0).is_spent(0, 3600.0));
-        assert!(!Budget::new(0, 1.0).is_spent(0, 3599.0));
+        let mut state = after(&[1e9]);
+        state.iteration = 1_000_000;
+        assert!(!Budget::new(0, 0.0).is_spent(&state));
+        assert!(Budget::new(3, 0.0).is_spent(&after(&[0.0; 3])));
+        assert!(!Budget::new(3, 0.0).is_spent(&after(&[1e9, 1e9])));
+        assert!(Budget::new(0, 1.0).is_spent(&after(&[3600.0])));
     }
 
     #[test]
     fn time_budget_skips_an_iteration_that_would_overrun() {
-        // 10 iterations in 3,000 s (a mean of 300 s): an 11th would end at 3,300 s, in time.
-        assert!(!Budget::new(0, 1.0).is_spent(10, 3000.0));
-        // 11 in 3,290 s ends a 12th at 3,589 s; 11 in 3,310 s would end it past 3,600 s.
-        assert!(!Budget::new(0, 1.0).is_spent(11, 3290.0));
-        assert!(Budget::new(0, 1.0).is_spent(11, 3310.0));
+        // 10 iterations of 300 s: an 11th would end at 3,300 s, in time.
+        assert!(!Budget::new(0, 1.0).is_spent(&after(&[300.0; 10])));
+        // 11 in 3,290 s; a 12th as long as the slowest recent one (300 s) ends at 3,590 s.
+        let mut times = vec![300.0; 10];
+        times.push(290.0);
+        assert!(!Budget::new(0, 1.0).is_spent(&after(&times)));
+        // 11 in 3,160 s, the latest 10 of 300 s but one of 440 s: the mean (287 s) would start a
+        // 12th, which may take 440 s and end at 3,600 s.
+        let mut times = vec![20.0, 300.0, 300.0, 300.0, 440.0];
+        times.extend([300.0; 6]);
+        assert!(Budget::new(0, 1.0).is_spent(&after(&times)));
+    }
+
+    #[test]
+    fn only_the_latest_iterations_set_the_expected_time() {
+        let mut times = vec![1000.0];
+        times.extend([10.0; RECENT_ITERATIONS]);
+        let state = after(&times);
+        assert_eq!(state.recent_iteration_seconds.len(), RECENT_ITERATIONS);
+        assert_eq!(state.expected_iteration_seconds(), 10.0);
+        // A run from before the recent times were kept falls back on its mean.
+        let mut old = state.clone();
+        old.recent_iteration_seconds.clear();
+        assert_eq!(old.expected_iteration_seconds(), 1100.0 / 11.0);
     }
 }

@@ -93,6 +93,7 @@ enum Sub {
 }
 
 fn main() -> ExitCode {
+    rzero_engine::network::tune_allocator();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

@@ -182,6 +182,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    rzero_engine::network::tune_allocator();
     let cli: Cli = parse_or_exit("arena");
     let result = match cli.command {
         Some(Command::Ratings { files, anchor }) => ratings(&files, anchor.as_deref()),

@@ -103,6 +103,7 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
+    rzero_engine::network::tune_allocator();
     match run(parse_or_exit("play")) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => fail("play", &message),

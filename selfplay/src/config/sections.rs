@@ -69,8 +69,8 @@ pub struct GameSection {
 pub struct RunSection {
     /// Stop after this many iterations in total; 0 means no limit.
     pub iterations: u64,
-    /// Wall-time limit in hours, in total: no iteration starts that would end past it at the
-    /// run's mean iteration time; 0 means no limit.
+    /// Wall-time limit in hours, in total: no iteration starts that would end past it if it took
+    /// as long as the slowest of the run's last 10; 0 means no limit.
     pub hours: f64,
     /// Seed of every random stream of the run (self-play, sampling, evaluation).
     pub seed: u64,

@@ -21,7 +21,7 @@ use crate::config::{Config, Overrides};
 
 mod state;
 
-pub use state::{RunState, STATE_FORMAT};
+pub use state::{RECENT_ITERATIONS, RunState, STATE_FORMAT};
 
 /// Why a run directory cannot be created, resumed or read; always one line.
 #[derive(Debug, thiserror::Error)]

@@ -35,7 +35,15 @@ pub struct RunState {
     /// matches against the previous checkpoint (absent in runs from before it was kept: 0).
     #[serde(default)]
     pub elo: f64,
+    /// Wall seconds of the latest iterations, oldest first, at most [`RECENT_ITERATIONS`]: what
+    /// the time budget expects the next one to take (absent in older runs: empty).
+    #[serde(default)]
+    pub recent_iteration_seconds: Vec<f64>,
 }
+
+/// Iterations whose times [`RunState::recent_iteration_seconds`] keeps: enough to hold one with
+/// an evaluation at the usual `evaluation.every`.
+pub const RECENT_ITERATIONS: usize = 10;
 
 impl RunState {
     /// The state of a run that has not started.
@@ -52,6 +60,35 @@ impl RunState {
             seed: config.run.seed,
             checkpoint: None,
             elo: 0.0,
+            recent_iteration_seconds: Vec::new(),
+        }
+    }
+
+    /// Adds an iteration of `seconds` to the wall time and to the recent iterations.
+    pub fn add_iteration_time(&mut self, seconds: f64, threads: f64) {
+        self.wall_seconds += seconds;
+        self.core_seconds += seconds * threads;
+        let recent = &mut self.recent_iteration_seconds;
+        recent.push(seconds);
+        let excess = recent.len().saturating_sub(RECENT_ITERATIONS);
+        recent.drain(..excess);
+    }
+
+    /// The time the next iteration is expected to take: the slowest of the recent ones (an
+    /// iteration that evaluates, or one late in the run, takes longer than the mean), else the
+    /// mean so far, else 0.
+    pub fn expected_iteration_seconds(&self) -> f64 {
+        let slowest = self
+            .recent_iteration_seconds
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
+        if slowest > 0.0 {
+            slowest
+        } else if self.iteration > 0 {
+            self.wall_seconds / self.iteration as f64
+        } else {
+            0.0
         }
     }
 }
