@@ -295,6 +295,10 @@ mod tests {
         assert!(Budget::new(3, 0.0).is_spent(&after(&[0.0; 3])));
         assert!(!Budget::new(3, 0.0).is_spent(&after(&[1e9, 1e9])));
         assert!(Budget::new(0, 1.0).is_spent(&after(&[3600.0])));
+        // Time already spent with nothing to predict the next iteration from.
+        let mut fresh = after(&[]);
+        fresh.wall_seconds = 3599.0;
+        assert!(!Budget::new(0, 1.0).is_spent(&fresh));
     }
 
     #[test]
