@@ -48,6 +48,16 @@ impl Budget {
         self.iterations.is_some_and(|n| state.iteration >= n)
             || self.seconds.is_some_and(|s| state.wall_seconds + next >= s)
     }
+
+    /// The share of the budget a run in `state` has spent, in [0, 1]: the larger of its
+    /// iterations' and its wall time's; 0 when unlimited.
+    pub fn share_spent(&self, state: &RunState) -> f64 {
+        let by_iterations = self
+            .iterations
+            .map_or(0.0, |n| state.iteration as f64 / n as f64);
+        let by_time = self.seconds.map_or(0.0, |s| state.wall_seconds / s);
+        by_iterations.max(by_time).min(1.0)
+    }
 }
 
 /// The training step, as the driver sees it; [`Trainer`] is the real one, tests use fakes.
@@ -83,6 +93,8 @@ pub struct IterationContext<'a, G: Game> {
     pub config: &'a Config,
     /// This iteration (0-based).
     pub iteration: u64,
+    /// The share of the run's budget spent before this iteration ([`Budget::share_spent`]).
+    pub budget_share: f64,
     /// Symmetries for augmentation (empty when `replay.symmetries` is off).
     pub symmetries: &'a [Symmetry],
     /// The replay window, already sized for this iteration.
@@ -101,6 +113,12 @@ impl<G: Game> IterationContext<'_, G> {
     /// This iteration's random stream for `stream`: reproducible across resumes.
     pub fn rng(&self, stream: Stream) -> SmallRng {
         seed::rng(self.config.run.seed, self.iteration, stream)
+    }
+
+    /// This iteration's learning rate under `[training]`'s schedule.
+    pub fn learning_rate(&self) -> f64 {
+        let training = &self.config.training;
+        training.learning_rate_at(self.iteration, self.budget_share)
     }
 
     /// Writes this iteration's samples to its chunk file and adds them to the window. Call once
@@ -165,6 +183,7 @@ pub fn drive<G: Game, S: Step<G>>(
             game,
             config,
             iteration: i,
+            budget_share: budget.share_spent(state),
             symmetries: &symmetries,
             window: &mut window,
             progress,
@@ -210,7 +229,8 @@ fn advance(
     state.iteration += 1;
     state.total_games += report.metrics.games;
     state.total_samples += samples;
-    state.add_iteration_time(seconds, threads);
+    let keep = usize::try_from(config.evaluation.every).unwrap_or(usize::MAX);
+    state.add_iteration_time(seconds, threads, keep);
     let mut record = metrics::IterationMetrics {
         iteration: state.iteration - 1,
         iteration_seconds: seconds,
@@ -278,11 +298,16 @@ mod tests {
 
     /// A state after the iterations of `seconds`, the budget's view of a run.
     fn after(seconds: &[f64]) -> RunState {
+        after_keeping(seconds, RECENT_ITERATIONS)
+    }
+
+    /// [`after`] for a run that keeps `keep` iteration times.
+    fn after_keeping(seconds: &[f64], keep: usize) -> RunState {
         let config = Config::preset(crate::config::GameKind::TicTacToe, None).unwrap();
         let mut state = RunState::new(&config);
         for &s in seconds {
             state.iteration += 1;
-            state.add_iteration_time(s, 2.0);
+            state.add_iteration_time(s, 2.0, keep);
         }
         state
     }
@@ -327,5 +352,23 @@ mod tests {
         let mut old = state.clone();
         old.recent_iteration_seconds.clear();
         assert_eq!(old.expected_iteration_seconds(), 1100.0 / 11.0);
+        // A run that evaluates every 20 iterations keeps 20, so the slow one stays in view.
+        let mut times = vec![500.0];
+        times.extend([10.0; 20]);
+        let expect = |t: &[f64], keep| after_keeping(t, keep).expected_iteration_seconds();
+        assert_eq!(expect(&times[..20], 20), 500.0);
+        assert_eq!(expect(&times[..20], 10), 10.0);
+        assert_eq!(expect(&times, 20), 10.0);
+        let kept = after_keeping(&times, 1000).recent_iteration_seconds.len();
+        assert_eq!(kept, 21);
+    }
+
+    #[test]
+    fn share_spent_is_the_larger_of_iterations_and_time() {
+        let state = after(&[900.0, 900.0]);
+        assert_eq!(Budget::new(0, 0.0).share_spent(&state), 0.0);
+        assert_eq!(Budget::new(8, 0.0).share_spent(&state), 0.25);
+        assert_eq!(Budget::new(0, 1.0).share_spent(&state), 0.5);
+        assert_eq!(Budget::new(0, 0.25).share_spent(&state), 1.0);
     }
 }

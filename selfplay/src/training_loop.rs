@@ -122,17 +122,15 @@ impl<G: Game> Trainer<G> {
         checkpoint: Option<&Path>,
     ) -> Result<Trainer<G>, TrainError> {
         let net_config = net_config(game, config);
+        // Each iteration sets its own rate before it trains (`train`).
+        let tc = train_config(config, config.training.learning_rate);
         let (trainer, iteration) = match checkpoint {
             Some(dir) => {
-                let meta = checkpoint::read_meta(dir).map_err(checkpoint_error(dir))?;
-                let lr = config.training.learning_rate_at(meta.iteration + 1);
-                let tc = train_config(config, lr);
                 let (trainer, meta) = checkpoint::resume(dir, game, &net_config, tc)
                     .map_err(checkpoint_error(dir))?;
                 (trainer, meta.iteration)
             }
             None => {
-                let tc = train_config(config, config.training.learning_rate_at(0));
                 let trainer = rzero_engine::network::Trainer::new(net_config, tc, config.run.seed)
                     .map_err(|e| TrainError::Network(e.0))?;
                 (trainer, 0)
@@ -333,7 +331,7 @@ fn train<G: Game>(
 ) -> Result<Trained, TrainError> {
     let started = Instant::now();
     let training = &ctx.config.training;
-    let learning_rate = training.learning_rate_at(ctx.iteration);
+    let learning_rate = ctx.learning_rate();
     trainer
         .set_learning_rate(learning_rate)
         .map_err(|e| TrainError::Network(e.to_string()))?;

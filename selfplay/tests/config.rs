@@ -134,6 +134,27 @@ fn bad_values_are_named() {
 }
 
 #[test]
+fn a_decay_over_the_budget_needs_one() {
+    let over_budget = "[run]\niterations = 0\n[training]\nlr_schedule = \"cosine\"\n\
+                       lr_decay_iterations = 0\n";
+    let err = error_of(over_budget, &go_flags());
+    assert!(
+        err.contains("training.lr_decay_iterations = 0") && err.contains("budget"),
+        "{err}"
+    );
+    let dir = common::tempdir();
+    let path = common::write_file(dir.path(), "run.toml", over_budget);
+    let hours = Overrides {
+        hours: Some(2.0),
+        ..go_flags()
+    };
+    assert_eq!(resolve(Some(&path), &hours).unwrap().run.hours, 2.0);
+    let step = "[training]\nlr_schedule = \"step\"\nlr_decay_iterations = 0\n";
+    let err = error_of(step, &go_flags());
+    assert!(err.contains("must be at least 1"), "{err}");
+}
+
+#[test]
 fn syntax_errors_give_the_line() {
     let err = error_of("[search]\nsimulations = 3\nc_puct = = 2\n", &go_flags());
     assert!(err.contains("line 3"), "{err}");
@@ -222,11 +243,15 @@ fn section_helpers_follow_their_definitions() {
     t.lr_schedule = LrSchedule::Step;
     t.lr_decay_iterations = 10;
     t.lr_decay_factor = 0.5;
-    assert_eq!(t.learning_rate_at(9), t.learning_rate);
-    assert_eq!(t.learning_rate_at(25), t.learning_rate * 0.25);
+    assert_eq!(t.learning_rate_at(9, 0.0), t.learning_rate);
+    assert_eq!(t.learning_rate_at(25, 0.0), t.learning_rate * 0.25);
     t.lr_schedule = LrSchedule::Cosine;
-    assert!((t.learning_rate_at(5) - t.learning_rate * 0.75).abs() < 1e-12);
-    assert!((t.learning_rate_at(99) - t.learning_rate * 0.5).abs() < 1e-12);
+    assert!((t.learning_rate_at(5, 0.0) - t.learning_rate * 0.75).abs() < 1e-12);
+    assert!((t.learning_rate_at(99, 0.0) - t.learning_rate * 0.5).abs() < 1e-12);
+    // Over the whole budget: the share spent, not the iteration, moves the cosine.
+    t.lr_decay_iterations = 0;
+    assert!((t.learning_rate_at(99, 0.5) - t.learning_rate * 0.75).abs() < 1e-12);
+    assert!((t.learning_rate_at(0, 1.0) - t.learning_rate * 0.5).abs() < 1e-12);
     t.train_ratio = 4.0;
     t.batch_size = 128;
     assert_eq!(t.steps_for(1000), 32); // ceil(4000 / 128)

@@ -70,7 +70,7 @@ pub struct RunSection {
     /// Stop after this many iterations in total; 0 means no limit.
     pub iterations: u64,
     /// Wall-time limit in hours, in total: no iteration starts that would end past it if it took
-    /// as long as the slowest of the run's last 10; 0 means no limit.
+    /// as long as the slowest of the run's last 10 (or `evaluation.every`, if more); 0: no limit.
     pub hours: f64,
     /// Seed of every random stream of the run (self-play, sampling, evaluation).
     pub seed: u64,
@@ -176,7 +176,8 @@ pub enum LrSchedule {
     /// Multiplied by `lr_decay_factor` every `lr_decay_iterations`.
     Step,
     /// Cosine from `learning_rate` down to `learning_rate * lr_decay_factor` over
-    /// `lr_decay_iterations`, then flat.
+    /// `lr_decay_iterations`, then flat; with `lr_decay_iterations = 0`, over the run's budget
+    /// (`[run] iterations` or `hours`), so the decay ends with the run on any machine.
     Cosine,
 }
 
@@ -200,7 +201,7 @@ pub struct TrainingSection {
     pub learning_rate: f64,
     /// `constant`, `step` or `cosine`.
     pub lr_schedule: LrSchedule,
-    /// Iterations per step (`step`) or of the whole decay (`cosine`).
+    /// Iterations per step (`step`) or of the whole decay (`cosine`; 0: the whole budget).
     pub lr_decay_iterations: u64,
     /// Factor per step (`step`) or final factor (`cosine`), in (0, 1].
     pub lr_decay_factor: f64,
@@ -220,8 +221,9 @@ pub struct TrainingSection {
 }
 
 impl TrainingSection {
-    /// The learning rate during `iteration` (0-based).
-    pub fn learning_rate_at(&self, iteration: u64) -> f64 {
+    /// The learning rate during `iteration` (0-based), started with `budget_share` of the run's
+    /// budget spent (in [0, 1]; only a cosine over the budget reads it).
+    pub fn learning_rate_at(&self, iteration: u64, budget_share: f64) -> f64 {
         let span = self.lr_decay_iterations.max(1);
         match self.lr_schedule {
             LrSchedule::Constant => self.learning_rate,
@@ -230,7 +232,10 @@ impl TrainingSection {
                 self.learning_rate * self.lr_decay_factor.powi(steps)
             }
             LrSchedule::Cosine => {
-                let t = (iteration.min(span) as f64) / span as f64;
+                let t = match self.lr_decay_iterations {
+                    0 => budget_share.clamp(0.0, 1.0),
+                    _ => (iteration.min(span) as f64) / span as f64,
+                };
                 let factor = self.lr_decay_factor
                     + (1.0 - self.lr_decay_factor) * 0.5 * (1.0 + (std::f64::consts::PI * t).cos());
                 self.learning_rate * factor

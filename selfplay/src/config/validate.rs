@@ -31,7 +31,7 @@ pub fn validate(c: &Config) -> Result<(), Invalid> {
     search(&c.search)?;
     network(&c.network)?;
     replay(&c.replay)?;
-    training(&c.training)?;
+    training(&c.training, &c.run)?;
     selfplay(&c.selfplay)?;
     evaluation(&c.evaluation, c.game.name)
 }
@@ -137,10 +137,10 @@ fn replay(r: &ReplaySection) -> Result<(), Invalid> {
     at_least("replay.window_max", r.window_max, r.window_min)
 }
 
-fn training(t: &TrainingSection) -> Result<(), Invalid> {
+fn training(t: &TrainingSection, run: &RunSection) -> Result<(), Invalid> {
     at_least("training.batch_size", t.batch_size, 1)?;
     positive("training.learning_rate", t.learning_rate)?;
-    at_least("training.lr_decay_iterations", t.lr_decay_iterations, 1)?;
+    lr_decay(t, run)?;
     let d = t.lr_decay_factor;
     rule(
         d > 0.0 && d <= 1.0,
@@ -159,6 +159,19 @@ fn training(t: &TrainingSection) -> Result<(), Invalid> {
     positive("training.train_ratio", t.train_ratio)?;
     unit("training.value_target_mix", t.value_target_mix)?;
     at_least("training.checkpoint_every", t.checkpoint_every, 1)
+}
+
+/// A step schedule needs its period; a cosine over the budget (`lr_decay_iterations = 0`) a budget.
+fn lr_decay(t: &TrainingSection, run: &RunSection) -> Result<(), Invalid> {
+    let (key, n) = ("training.lr_decay_iterations", t.lr_decay_iterations);
+    match t.lr_schedule {
+        LrSchedule::Step => at_least(key, n, 1),
+        LrSchedule::Cosine if n == 0 => {
+            let why = "a cosine over the whole run needs a budget (--iterations or --hours)";
+            rule(run.iterations > 0 || run.hours > 0.0, key, n, why)
+        }
+        _ => Ok(()),
+    }
 }
 
 fn selfplay(s: &SelfPlaySection) -> Result<(), Invalid> {

@@ -35,15 +35,20 @@ pub struct RunState {
     /// matches against the previous checkpoint (absent in runs from before it was kept: 0).
     #[serde(default)]
     pub elo: f64,
-    /// Wall seconds of the latest iterations, oldest first, at most [`RECENT_ITERATIONS`]: what
-    /// the time budget expects the next one to take (absent in older runs: empty).
+    /// Wall seconds of the latest iterations, oldest first (as many as the run keeps, at least
+    /// [`RECENT_ITERATIONS`]): what the time budget expects the next one to take (absent in
+    /// older runs: empty).
     #[serde(default)]
     pub recent_iteration_seconds: Vec<f64>,
 }
 
-/// Iterations whose times [`RunState::recent_iteration_seconds`] keeps: enough to hold one with
-/// an evaluation at the usual `evaluation.every`.
+/// Iterations whose times [`RunState::recent_iteration_seconds`] keeps at least; a run that
+/// evaluates less often keeps `evaluation.every` (up to [`MAX_RECENT_ITERATIONS`]), so the
+/// slowest kept is one that evaluates.
 pub const RECENT_ITERATIONS: usize = 10;
+
+/// The most iteration times a run keeps.
+pub const MAX_RECENT_ITERATIONS: usize = 100;
 
 impl RunState {
     /// The state of a run that has not started.
@@ -64,13 +69,15 @@ impl RunState {
         }
     }
 
-    /// Adds an iteration of `seconds` to the wall time and to the recent iterations.
-    pub fn add_iteration_time(&mut self, seconds: f64, threads: f64) {
+    /// Adds an iteration of `seconds` to the wall time and to the recent iterations, which keep
+    /// the latest `keep` (clamped to [`RECENT_ITERATIONS`]..=[`MAX_RECENT_ITERATIONS`]).
+    pub fn add_iteration_time(&mut self, seconds: f64, threads: f64, keep: usize) {
+        let keep = keep.clamp(RECENT_ITERATIONS, MAX_RECENT_ITERATIONS);
         self.wall_seconds += seconds;
         self.core_seconds += seconds * threads;
         let recent = &mut self.recent_iteration_seconds;
         recent.push(seconds);
-        let excess = recent.len().saturating_sub(RECENT_ITERATIONS);
+        let excess = recent.len().saturating_sub(keep);
         recent.drain(..excess);
     }
 
