@@ -4,7 +4,8 @@
 //! Every move draws a full search (with root noise, recorded as a training sample) with
 //! probability `full_search_fraction`, else a cheap one (no noise, not recorded): KataGo's
 //! playout-cap randomization. Trees are reused between moves. A game may start after a few
-//! random plies (`random_opening_plies`).
+//! random plies (`random_opening_plies`), and a share of games fork off earlier ones
+//! (`fork_fraction`, see [`crate::fork`]).
 
 use std::ops::Range;
 
@@ -15,6 +16,7 @@ use rzero_engine::search::{Algorithm, Dirichlet, Search, SearchConfig, SearchErr
 use rzero_engine::{Evaluator, Game, Player, Status, legal_mask};
 
 use crate::config::{SearchKind, SearchSection};
+use crate::fork::{ForkPoint, Forks};
 use crate::replay::Sample;
 use crate::timed::{EvalStats, Timed};
 
@@ -31,6 +33,8 @@ pub struct PlaySettings {
     pub temperature_plies: usize,
     /// Most random plies (uniformly 0..=N per game) before a game's first search.
     pub random_opening_plies: usize,
+    /// Share of new games that fork off an earlier game's position.
+    pub fork_fraction: f64,
 }
 
 impl PlaySettings {
@@ -78,6 +82,7 @@ impl PlaySettings {
             full_fraction: s.full_search_fraction,
             temperature_plies: s.temperature_plies,
             random_opening_plies: s.random_opening_plies,
+            fork_fraction: s.fork_fraction,
         }
     }
 }
@@ -104,28 +109,40 @@ pub struct Played {
     pub stats: EvalStats,
 }
 
-/// A game in progress: its id, this move's kind and the recorded positions with their movers.
-struct Slot {
+/// A game in progress: its id, this move's kind, the recorded positions with their movers and
+/// the position it will offer as a fork.
+struct Slot<G> {
     id: u64,
     full: bool,
     plies: u64,
     pending: Vec<(Sample, Player)>,
+    fork: ForkPoint<G>,
 }
 
-impl Slot {
+impl<G: Game> Slot<G> {
     /// Game `id`, starting from `start` (which counts in its plies).
-    fn new<G: Game>(id: u64, start: &G) -> Slot {
+    fn new(id: u64, start: &G) -> Slot<G> {
         Slot {
             id,
             full: false,
             plies: start.ply() as u64,
             pending: Vec::new(),
+            fork: ForkPoint::new(),
         }
     }
 }
 
-/// The start of a new game: `game` after a random number of random plies.
-fn game_start<G: Game>(game: &G, settings: &PlaySettings, rng: &mut SmallRng) -> G {
+/// The start of a new game: a fork of an earlier game's position, or `game` after a random
+/// number of random plies.
+fn game_start<G: Game>(
+    game: &G,
+    settings: &PlaySettings,
+    forks: &mut Forks<G>,
+    rng: &mut SmallRng,
+) -> G {
+    if let Some(start) = forks.start(rng) {
+        return start;
+    }
     if settings.random_opening_plies == 0 {
         return game.clone(); // leaves the random stream as it was without openings
     }
@@ -200,8 +217,9 @@ fn play_thread<G: Game, E: Evaluator<G>>(
     let mut next = ids.clone();
     let mut searches = Vec::new();
     let mut slots = Vec::new();
+    let mut forks = Forks::new(settings.fork_fraction, parallel);
     for id in next.by_ref().take(parallel) {
-        let start = game_start(game, settings, &mut rng);
+        let start = game_start(game, settings, &mut forks, &mut rng);
         let mut search = Search::new(start.clone(), settings.full)?;
         let mut slot = Slot::new(id, &start);
         begin_move(&mut search, &mut slot, settings, &mut rng)?;
@@ -220,13 +238,15 @@ fn play_thread<G: Game, E: Evaluator<G>>(
                 continue;
             }
             moved = true;
-            if let Some(record) = play_move(&mut searches[i], &mut slots[i])? {
+            let forking = forks.enabled();
+            if let Some(record) = play_move(&mut searches[i], &mut slots[i], forking, &mut rng)? {
                 on_game(record.samples.len());
                 records.push(record);
                 match next.next() {
                     Some(id) => {
-                        let start = game_start(game, settings, &mut rng);
-                        slots[i] = Slot::new(id, &start);
+                        let start = game_start(game, settings, &mut forks, &mut rng);
+                        let done = std::mem::replace(&mut slots[i], Slot::new(id, &start));
+                        forks.push(done.fork);
                         searches[i].set_root(start)?;
                     }
                     None => {
@@ -251,7 +271,7 @@ fn play_thread<G: Game, E: Evaluator<G>>(
 /// Draws this move's kind (full or cheap), temperature and seed.
 fn begin_move<G: Game>(
     search: &mut Search<G>,
-    slot: &mut Slot,
+    slot: &mut Slot<G>,
     settings: &PlaySettings,
     rng: &mut SmallRng,
 ) -> Result<(), SearchError> {
@@ -269,13 +289,16 @@ fn begin_move<G: Game>(
     })
 }
 
-/// Records the finished search's position (if full) and plays its move; returns the game's
-/// record once it is over.
+/// Records the finished search's position (if full), offers it as a fork point (if `forking`)
+/// and plays its move; returns the game's record once it is over.
 fn play_move<G: Game>(
     search: &mut Search<G>,
-    slot: &mut Slot,
+    slot: &mut Slot<G>,
+    forking: bool,
+    rng: &mut SmallRng,
 ) -> Result<Option<GameRecord>, SearchError> {
     let result = search.result()?;
+    slot.fork.offer(search.root(), result.action, forking, rng);
     if slot.full {
         let root = search.root();
         slot.pending.push((

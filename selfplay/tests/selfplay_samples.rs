@@ -165,3 +165,67 @@ fn the_solver_proves_the_winning_move_of_every_decisive_game() {
     // Without it, that root's value is a mean over the moves the search tried.
     assert!(last_root_values(false).iter().any(|&v| v < 1.0));
 }
+
+/// A connect-four sample's stones as (side to move, other side) bit sets over the 42 cells.
+fn stones(s: &rzero_selfplay::replay::Sample) -> (u64, u64) {
+    let planes = s.planes();
+    let bits = |plane: &[f32]| {
+        plane
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| **v != 0.0)
+            .fold(0u64, |acc, (i, _)| acc | 1 << i)
+    };
+    (bits(&planes[..42]), bits(&planes[42..]))
+}
+
+#[test]
+fn forks_start_from_an_earlier_game_with_another_move() {
+    let game = Connect4::default();
+    let section = SearchSection {
+        fork_fraction: 0.5,
+        ..search_section(SearchKind::Puct, 1.0)
+    };
+    let records = play(&game, &section, vec![UniformEvaluator::new()], 40);
+    check(&game, &records, false);
+    let again = play(&game, &section, vec![UniformEvaluator::new()], 40);
+    assert_eq!(records, again, "forks are reproducible");
+    // Without random openings every fresh game starts at ply 0; a fork starts one move after a
+    // position of an earlier game (all moves are recorded), with a move that game did not play.
+    let forked: Vec<&GameRecord> = records.iter().filter(|r| r.samples[0].ply > 0).collect();
+    assert!(forked.len() >= 8, "{} forks of 40 games", forked.len());
+    for fork in forked {
+        let first = &fork.samples[0];
+        assert_eq!(u64::from(first.ply) + fork.samples.len() as u64, fork.plies);
+        let child = stones(first);
+        let (mine, theirs) = child;
+        let is_parent = |s: &rzero_selfplay::replay::Sample| {
+            let (p_mine, p_theirs) = stones(s);
+            s.ply + 1 == first.ply
+                && mine == p_theirs
+                && theirs & p_mine == p_mine
+                && (theirs & !p_mine).count_ones() == 1
+        };
+        // Some position one move before the fork, where its game played another move (or
+        // ended the game).
+        let found = records.iter().any(|r| {
+            r.samples.iter().enumerate().any(|(i, s)| {
+                is_parent(s)
+                    && r.samples
+                        .get(i + 1)
+                        .is_none_or(|next| stones(next) != child)
+            })
+        });
+        assert!(found, "no parent for game {}", fork.id);
+    }
+    let fresh = play(
+        &game,
+        &search_section(SearchKind::Puct, 1.0),
+        vec![UniformEvaluator::new()],
+        40,
+    );
+    assert!(
+        fresh.iter().all(|r| r.samples[0].ply == 0),
+        "no forks when off"
+    );
+}

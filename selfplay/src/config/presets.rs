@@ -48,6 +48,7 @@ fn base(name: GameKind, size: usize) -> Config {
             dirichlet_weight: 0.25,
             temperature_plies: 10,
             random_opening_plies: 0,
+            fork_fraction: 0.0,
             gumbel_m: 16,
             gumbel_c_visit: 50.0,
             gumbel_c_scale: 1.0,

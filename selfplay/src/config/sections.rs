@@ -112,6 +112,10 @@ pub struct SearchSection {
     /// recorded), so the network also sees positions its own play avoids; 0 turns this off.
     #[serde(default)]
     pub random_opening_plies: usize,
+    /// Share of self-play games, in [0, 1), that start from a position of an earlier game with
+    /// a different, uniformly random move played there (KataGo's side branches); 0: none.
+    #[serde(default)]
+    pub fork_fraction: f64,
     /// Actions sampled at the root by Gumbel search.
     pub gumbel_m: usize,
     /// Gumbel `c_visit` of the completed-Q transform.

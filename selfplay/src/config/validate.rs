@@ -113,6 +113,14 @@ fn search(s: &SearchSection) -> Result<(), Invalid> {
         f,
         "must be in (0, 1]",
     )?;
+    let fork = s.fork_fraction;
+    let why = "must be in [0, 1): some games must start fresh";
+    rule(
+        (0.0..1.0).contains(&fork),
+        "search.fork_fraction",
+        fork,
+        why,
+    )?;
     positive("search.c_puct", s.c_puct)?;
     non_negative("search.fpu_reduction", s.fpu_reduction)?;
     positive("search.dirichlet_alpha", s.dirichlet_alpha)?;
