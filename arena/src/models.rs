@@ -57,7 +57,8 @@ pub const MODELS: &[ShippedModel] = &[
         name: "connect4",
         meta: include_bytes!("../models/connect4/meta.json"),
         weights: include_bytes!("../models/connect4/model.safetensors"),
-        // Averaging over the mirror: 98.0% instead of 90.5% against 10x UCT at 400 sims (README).
+        // c4l. Averaging over the mirror: c4g scored 98.0% instead of 90.5% with it against 10x
+        // UCT at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
         options: "sims=10000,sym=average",
     },
     ShippedModel {

@@ -20,15 +20,17 @@ pub struct ForkPoint<G> {
     seen: u64,
 }
 
-impl<G: Game> ForkPoint<G> {
+impl<G> Default for ForkPoint<G> {
     /// No position yet.
-    pub fn new() -> ForkPoint<G> {
+    fn default() -> ForkPoint<G> {
         ForkPoint {
             kept: None,
             seen: 0,
         }
     }
+}
 
+impl<G: Game> ForkPoint<G> {
     /// Offers `position`, where `played` is about to be played: the k-th offer is kept with
     /// probability 1/k, so each is kept with equal chance. Draws nothing when `draw` is false.
     pub fn offer(&mut self, position: &G, played: Action, draw: bool, rng: &mut SmallRng) {

@@ -127,7 +127,7 @@ impl<G: Game> Slot<G> {
             full: false,
             plies: start.ply() as u64,
             pending: Vec::new(),
-            fork: ForkPoint::new(),
+            fork: ForkPoint::default(),
         }
     }
 }

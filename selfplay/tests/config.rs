@@ -129,6 +129,11 @@ fn bad_values_are_named() {
     );
     let err = error_of("[search]\nc_puct = -1.0\n", &go_flags());
     assert!(err.contains("search.c_puct = -1"), "{err}");
+    let err = error_of("[search]\nfork_fraction = 1.0\n", &go_flags());
+    assert!(
+        err.contains("search.fork_fraction = 1: must be in [0, 1)"),
+        "{err}"
+    );
     let err = error_of("[game]\nname = \"chess\"\n", &Overrides::default());
     assert!(err.contains("game.name") && err.contains("chess"), "{err}");
 }
