@@ -76,7 +76,8 @@ impl<G: Game> Forks<G> {
     }
 
     /// A new game's start when this one is drawn to be a fork and a point is queued: the point
-    /// after a random legal move other than the one played there, never one that ends the game.
+    /// after a random legal move other than the one played there; `None` (a fresh game) when
+    /// the move drawn would end the game.
     pub fn start(&mut self, rng: &mut SmallRng) -> Option<G> {
         if !self.enabled() || self.queue.is_empty() || rng.random::<f64>() >= self.fraction {
             return None;
@@ -86,5 +87,81 @@ impl<G: Game> Forks<G> {
         let &action = line.first()?;
         position.play(action);
         Some(position)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rzero_games::tictactoe::TicTacToe;
+
+    /// The positions after 0, 1, .. `n - 1` plies of the line a1, b1, c1, ...
+    fn line(n: usize) -> Vec<TicTacToe> {
+        let mut game = TicTacToe::default();
+        let mut out = vec![game.clone()];
+        for action in 0..n - 1 {
+            game.play(action);
+            out.push(game.clone());
+        }
+        out
+    }
+
+    #[test]
+    fn every_offered_position_is_kept_equally_often() {
+        let mut rng = SmallRng::seed_from_u64(7);
+        let positions = line(5);
+        let mut kept = [0u32; 5];
+        for _ in 0..4000 {
+            let mut point = ForkPoint::default();
+            for (ply, p) in positions.iter().enumerate() {
+                point.offer(p, ply, true, &mut rng);
+            }
+            kept[point.kept.expect("one kept").0.ply()] += 1;
+        }
+        // 800 expected each, standard deviation 25.
+        assert!(kept.iter().all(|&k| (700..=900).contains(&k)), "{kept:?}");
+    }
+
+    #[test]
+    fn a_fork_plays_another_move_and_never_ends_the_game() {
+        let mut rng = SmallRng::seed_from_u64(3);
+        // X (a1 b1) to move against O (a2 b2), who threatens c2, the move played: of the other
+        // moves c1 would win, so only a3, b3 and c3 may start a fork.
+        let mut position = TicTacToe::default();
+        for action in [0, 3, 1, 4] {
+            position.play(action);
+        }
+        let mut forks = Forks::new(0.99, 4);
+        let mut starts = Vec::new();
+        for _ in 0..50 {
+            let mut point = ForkPoint::default();
+            point.offer(&position, 5, true, &mut rng);
+            forks.push(point);
+            if let Some(start) = forks.start(&mut rng) {
+                assert_eq!(start.ply(), 5);
+                assert!(
+                    !start.status().is_over(),
+                    "the winning c1 is never the fork's move"
+                );
+                starts.push(start.hash());
+            }
+        }
+        let mut taken = position.clone();
+        taken.play(5);
+        // A draw of c1 (about 1 in 4) gives no fork: that game starts fresh.
+        assert!(
+            starts.len() > 25 && !starts.contains(&taken.hash()),
+            "{}",
+            starts.len()
+        );
+        starts.sort_unstable();
+        starts.dedup();
+        assert_eq!(starts.len(), 3, "a3, b3 and c3 all turn up");
+        let mut off = Forks::new(0.0, 4);
+        let mut point = ForkPoint::default();
+        point.offer(&position, 5, true, &mut rng);
+        off.push(point);
+        assert!(off.start(&mut rng).is_none(), "fraction 0 never forks");
     }
 }
