@@ -99,10 +99,10 @@ mod tests {
     /// The positions after 0, 1, .. `n - 1` plies of the line a1, b1, c1, ...
     fn line(n: usize) -> Vec<TicTacToe> {
         let mut game = TicTacToe::default();
-        let mut out = vec![game.clone()];
+        let mut out = vec![game];
         for action in 0..n - 1 {
             game.play(action);
-            out.push(game.clone());
+            out.push(game);
         }
         out
     }
@@ -147,7 +147,7 @@ mod tests {
                 starts.push(start.hash());
             }
         }
-        let mut taken = position.clone();
+        let mut taken = position;
         taken.play(5);
         // A draw of c1 (about 1 in 4) gives no fork: that game starts fresh.
         assert!(
