@@ -32,11 +32,8 @@ impl<G> Default for ForkPoint<G> {
 
 impl<G: Game> ForkPoint<G> {
     /// Offers `position`, where `played` is about to be played: the k-th offer is kept with
-    /// probability 1/k, so each is kept with equal chance. Draws nothing when `draw` is false.
-    pub fn offer(&mut self, position: &G, played: Action, draw: bool, rng: &mut SmallRng) {
-        if !draw {
-            return;
-        }
+    /// probability 1/k, so each is kept with equal chance.
+    pub fn offer(&mut self, position: &G, played: Action, rng: &mut SmallRng) {
         self.seen += 1;
         if rng.random_range(0..self.seen) == 0 {
             self.kept = Some((position.clone(), played));
@@ -115,7 +112,7 @@ mod tests {
         for _ in 0..4000 {
             let mut point = ForkPoint::default();
             for (ply, p) in positions.iter().enumerate() {
-                point.offer(p, ply, true, &mut rng);
+                point.offer(p, ply, &mut rng);
             }
             kept[point.kept.expect("one kept").0.ply()] += 1;
         }
@@ -136,7 +133,7 @@ mod tests {
         let mut starts = Vec::new();
         for _ in 0..50 {
             let mut point = ForkPoint::default();
-            point.offer(&position, 5, true, &mut rng);
+            point.offer(&position, 5, &mut rng);
             forks.push(point);
             if let Some(start) = forks.start(&mut rng) {
                 assert_eq!(start.ply(), 5);
@@ -160,7 +157,7 @@ mod tests {
         assert_eq!(starts.len(), 3, "a3, b3 and c3 all turn up");
         let mut off = Forks::new(0.0, 4);
         let mut point = ForkPoint::default();
-        point.offer(&position, 5, true, &mut rng);
+        point.offer(&position, 5, &mut rng);
         off.push(point);
         assert!(off.start(&mut rng).is_none(), "fraction 0 never forks");
     }

@@ -9,8 +9,8 @@
 //! - [`seed`]: reproducible random streams;
 //! - [`driver`]: the iteration loop's bookkeeping (budget, state, checkpoints, metrics);
 //! - [`training_loop`]: the self-play and training step itself, built on [`play_games`]
-//!   (batched self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps), [`evaluate`] (matches, solved positions)
-//!   and [`timed`] (network time);
+//!   (batched self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps),
+//!   [`evaluate`] (matches, solved positions) and [`timed`] (network time);
 //! - [`td0`]: the tabular TD(0) baseline (`--method td0`);
 //! - [`app`]: the commands behind the command line, and [`error`] their error.
 

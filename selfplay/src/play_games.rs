@@ -298,7 +298,9 @@ fn play_move<G: Game>(
     rng: &mut SmallRng,
 ) -> Result<Option<GameRecord>, SearchError> {
     let result = search.result()?;
-    slot.fork.offer(search.root(), result.action, forking, rng);
+    if forking {
+        slot.fork.offer(search.root(), result.action, rng);
+    }
     if slot.full {
         let root = search.root();
         slot.pending.push((
