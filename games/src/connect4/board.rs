@@ -25,6 +25,8 @@ const BOTTOM: u64 = {
 };
 /// Every real cell (sentinels excluded).
 const BOARD: u64 = BOTTOM * ((1 << HEIGHT) - 1);
+/// The cells of rows 1, 3 and 5, counting from 1 at the bottom.
+const ODD_ROWS: u64 = BOTTOM * 0b01_0101;
 
 /// Bit index of the cell at `row` (0 = bottom) of `col`.
 pub(crate) const fn bit_index(col: usize, row: usize) -> usize {
@@ -76,6 +78,23 @@ pub(crate) fn winning_cells(stones: u64, mask: u64) -> u64 {
         spots |= down & (stones >> (3 * d));
     }
     spots & (BOARD ^ mask)
+}
+
+/// The key (see [`Bitboard::key`]) shared by a position and its mirror image, the smaller of
+/// their keys, and whether it is the mirror image's.
+pub(crate) fn symmetric_key(key: u64) -> (u64, bool) {
+    // Swap columns 0 and 6, 1 and 5, 2 and 4 (7 bits each); column 3 stays.
+    let col = |c: usize| 0x7f << (c * STRIDE);
+    let mut mirror = key & col(3);
+    for c in 0..3 {
+        let shift = (6 - 2 * c) * STRIDE;
+        mirror |= (key & col(c)) << shift | (key >> shift) & col(c);
+    }
+    if mirror < key {
+        (mirror, true)
+    } else {
+        (key, false)
+    }
 }
 
 /// A position: the side to move's stones, all stones and the number of plies played.
@@ -154,8 +173,56 @@ impl Bitboard {
         moves & !(threats >> 1)
     }
 
+    /// Whether the second player can keep the first from winning by Victor Allis' claimeven:
+    /// answering every move in the same column, right on top of it. Once every column has an even
+    /// number of empty cells with the first player to move, that strategy leaves the first player
+    /// exactly the empty cells of the odd rows (1, 3 and 5 from the bottom), so it cannot win if
+    /// those and its stones hold no four. With the second player to move, one column must be odd:
+    /// its reply goes there. Assumes the side to move cannot win at once.
+    pub fn claimeven_holds(&self) -> bool {
+        let odd_columns = (self.playable() & !ODD_ROWS).count_ones();
+        let first = if self.moves.is_multiple_of(2) {
+            self.current
+        } else {
+            self.opponent()
+        };
+        odd_columns == self.moves % 2 && !has_four(first | (ODD_ROWS & !self.mask))
+    }
+
     /// Move-ordering score of playing `cell`: how many winning cells the mover then has.
     pub fn move_score(&self, cell: u64) -> u32 {
         winning_cells(self.current | cell, self.mask).count_ones()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bitboard after `moves` (columns 0-6).
+    fn board(moves: &[usize]) -> Bitboard {
+        let mut board = Bitboard::default();
+        for &col in moves {
+            board.play(board.drop_cell(col));
+        }
+        board
+    }
+
+    #[test]
+    fn mirror_images_share_their_symmetric_key() {
+        let moves = [3, 0, 1, 1, 6, 5, 5, 2];
+        let mirrored: Vec<usize> = moves.iter().map(|&c| WIDTH - 1 - c).collect();
+        let (a, b) = (board(&moves).key(), board(&mirrored).key());
+        assert_ne!(a, b);
+        let (ka, ma) = symmetric_key(a);
+        let (kb, mb) = symmetric_key(b);
+        assert_eq!(ka, kb);
+        assert_eq!(ka, a.min(b));
+        assert_ne!(ma, mb);
+        // A symmetric position is its own mirror image.
+        assert_eq!(
+            symmetric_key(board(&[3, 3, 2, 4]).key()),
+            (board(&[3, 3, 2, 4]).key(), false)
+        );
     }
 }

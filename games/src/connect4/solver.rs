@@ -13,12 +13,15 @@ use std::fmt;
 use rzero_engine::{Action, Game, Status};
 
 use super::Connect4;
-use super::board::{Bitboard, CELLS, WIDTH, column_mask};
+use super::board::{Bitboard, CELLS, WIDTH, column_mask, column_of, symmetric_key};
 use super::move_order::{CENTRE_FIRST, MoveSorter};
 use super::table::{Bound, Table};
 
-/// `log2` of the default table size: 2^24 slots of 4 bytes (64 MiB).
+/// `log2` of the default table size: 2^24 slots of 8 bytes (128 MiB).
 const DEFAULT_TABLE_LOG2: u32 = 24;
+/// Enhanced transposition cutoffs are tried in positions of fewer stones than this: deeper
+/// down, subtrees are too small to repay seven table probes.
+const ETC_MAX_MOVES: i32 = 26;
 /// No score is larger in magnitude (a player has 21 stones).
 const SCORE_BOUND: i32 = (CELLS as i32) / 2;
 
@@ -82,12 +85,12 @@ impl Default for Solver {
 }
 
 impl Solver {
-    /// A solver with a 64 MiB transposition table (2^24 entries).
+    /// A solver with a 128 MiB transposition table (2^24 entries).
     pub fn new() -> Solver {
         Solver::with_table_log2(DEFAULT_TABLE_LOG2)
     }
 
-    /// A solver with a table of `2^log2` entries of 4 bytes; `log2` is clamped to `24..=30`.
+    /// A solver with a table of `2^log2` entries of 8 bytes; `log2` is clamped to `10..=30`.
     pub fn with_table_log2(log2: u32) -> Solver {
         Solver {
             table: Table::new(log2),
@@ -96,7 +99,7 @@ impl Solver {
     }
 
     /// Empties the transposition table and zeroes the node count. This writes the whole table
-    /// (64 MiB by default: milliseconds), so reset between unrelated searches only if needed.
+    /// (128 MiB by default: milliseconds), so reset between unrelated searches only if needed.
     pub fn reset(&mut self) {
         self.table.clear();
         self.nodes = 0;
@@ -198,6 +201,7 @@ impl Solver {
     fn negamax(&mut self, board: &Bitboard, mut alpha: i32, mut beta: i32) -> i32 {
         debug_assert!(alpha < beta && !board.can_win_next());
         self.nodes += 1;
+        let first_node = self.nodes;
         let moves = board.moves as i32;
         let candidates = board.non_losing_moves();
         if candidates == 0 {
@@ -207,47 +211,97 @@ impl Solver {
             return 0; // neither side can complete four with the last two stones
         }
         // The opponent cannot win with its next stone, nor we with ours: bound the score.
-        let floor = -(CELLS as i32 - 2 - moves) / 2;
+        let mut floor = -(CELLS as i32 - 2 - moves) / 2;
         let mut ceiling = (CELLS as i32 - 1 - moves) / 2;
-        let key = board.key();
-        match self.table.get(key) {
-            Some(Bound::Lower(score)) => alpha = alpha.max(score.max(floor)),
+        if board.claimeven_holds() {
+            // The first player cannot win: at most a draw for it, at least one for the second.
+            if moves % 2 == 0 {
+                ceiling = 0;
+            } else {
+                floor = 0;
+            }
+        }
+        // A position and its mirror image share an entry, its column stored as the smaller key's.
+        let (key, mirrored) = symmetric_key(board.key());
+        let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
+        let entry = self.table.get(key);
+        match entry.map(|e| e.bound) {
+            Some(Bound::Lower(score)) => floor = floor.max(score),
             Some(Bound::Upper(score)) => ceiling = ceiling.min(score),
             None => {}
         }
         alpha = alpha.max(floor);
+        beta = beta.min(ceiling);
         if alpha >= beta {
-            return alpha;
+            return alpha.min(ceiling);
         }
-        if beta > ceiling {
-            beta = ceiling;
-            if alpha >= beta {
-                return beta;
-            }
-        }
-        let mut sorter = MoveSorter::new();
-        for col in CENTRE_FIRST {
-            let cell = candidates & column_mask(col);
-            if cell != 0 {
-                sorter.add(cell, board.move_score(cell));
-            }
-        }
+        let hint = entry.and_then(|e| e.best).map(orient);
+        let sorter = order_moves(board, candidates, hint);
         for cell in sorter.iter() {
-            self.table.prefetch(board.child_key(cell));
+            self.table.prefetch(symmetric_key(board.child_key(cell)).0);
         }
-        for cell in sorter.iter() {
-            let mut child = *board;
-            child.play(cell);
-            let score = -self.negamax(&child, -beta, -alpha);
-            if score >= beta {
-                self.table.put(key, Bound::Lower(score));
-                return score;
+        let mut best = hint;
+        let mut cutoff = if moves < ETC_MAX_MOVES {
+            self.known_cutoff(board, &sorter, beta)
+        } else {
+            None
+        };
+        if cutoff.is_none() {
+            for cell in sorter.iter() {
+                let mut child = *board;
+                child.play(cell);
+                let score = -self.negamax(&child, -beta, -alpha);
+                if score >= beta {
+                    cutoff = Some((cell, score));
+                    break;
+                }
+                if score > alpha {
+                    alpha = score;
+                    best = Some(column_of(cell));
+                }
             }
-            alpha = alpha.max(score);
         }
-        self.table.put(key, Bound::Upper(alpha));
+        let work = self.nodes - first_node + 1;
+        if let Some((cell, score)) = cutoff {
+            let col = Some(orient(column_of(cell)));
+            self.table.put(key, Bound::Lower(score), col, work);
+            return score;
+        }
+        self.table
+            .put(key, Bound::Upper(alpha), best.map(orient), work);
         alpha
     }
+
+    /// Enhanced transposition cutoff: a move whose position the table already bounds low enough
+    /// for the opponent that it refutes `beta` at once, with our score, saving the search of the
+    /// moves ordered before it.
+    fn known_cutoff(&self, board: &Bitboard, sorter: &MoveSorter, beta: i32) -> Option<(u64, i32)> {
+        sorter.iter().find_map(|cell| {
+            let entry = self.table.get(symmetric_key(board.child_key(cell)).0)?;
+            match entry.bound {
+                Bound::Upper(score) if -score >= beta => Some((cell, -score)),
+                _ => None,
+            }
+        })
+    }
+}
+
+/// The candidate moves, best first: the table's hint, then by the winning cells each creates
+/// (Pons), centre first among equals.
+fn order_moves(board: &Bitboard, candidates: u64, hint: Option<usize>) -> MoveSorter {
+    let mut sorter = MoveSorter::new();
+    for col in CENTRE_FIRST {
+        let cell = candidates & column_mask(col);
+        if cell != 0 {
+            let score = if hint == Some(col) {
+                u32::MAX
+            } else {
+                board.move_score(cell)
+            };
+            sorter.add(cell, score);
+        }
+    }
+    sorter
 }
 
 /// The indices of the largest present values, in increasing order.
