@@ -11,6 +11,7 @@ use rzero_engine::bot::Decision;
 use rzero_engine::{Action, Game, Player, Status, parse_legal};
 
 use crate::games::ArenaGame;
+use crate::gtp::protocol::lossy_lines;
 use crate::players::{Contestant, Turn};
 
 const HELP: &str = "moves in the game's notation; commands: undo (take back your last move \
@@ -57,7 +58,7 @@ pub fn run_session<G: ArenaGame>(
     };
     writeln!(session.out, "{HELP}")?;
     session.new_game()?;
-    let mut lines = input.lines();
+    let mut lines = lossy_lines(input);
     loop {
         if session.engine_to_move() {
             if !session.engine_moves()? {

@@ -4,7 +4,7 @@
 //! A crash, a refused command or a deadline missed ends the engine's game (the match records why)
 //! and the process is restarted for the next game.
 
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufReader, Write};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::{Duration, Instant};
@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use rzero_engine::bot::Decision;
 use rzero_engine::{Action, Game};
 
-use super::protocol::{Reply, color_name, parse_reply};
+use super::protocol::{Reply, color_name, lossy_lines, parse_reply};
 use crate::games::ArenaGame;
 use crate::players::{Contestant, Failure, Turn};
 
@@ -46,7 +46,7 @@ impl GtpEngine {
         let stdout = child.stdout.take().ok_or("engine stdout unavailable")?;
         let (send, lines) = channel();
         std::thread::spawn(move || {
-            for line in BufReader::new(stdout).lines() {
+            for line in lossy_lines(BufReader::new(stdout)) {
                 let Ok(line) = line else { break };
                 if send.send(line.replace('\r', "")).is_err() {
                     break;

@@ -1,6 +1,26 @@
 //! GTP v2 lines: commands in, responses out.
 
+use std::io::{self, BufRead};
+
 use rzero_engine::Player;
+
+/// The lines of `input` (without `\n` or `\r\n`), read as bytes and decoded lossily, so bytes
+/// that are not UTF-8 become U+FFFD instead of ending the input.
+pub fn lossy_lines(mut input: impl BufRead) -> impl Iterator<Item = io::Result<String>> {
+    let mut buffer = Vec::new();
+    std::iter::from_fn(move || {
+        buffer.clear();
+        match input.read_until(b'\n', &mut buffer) {
+            Ok(0) => None,
+            Ok(_) => {
+                let end = buffer.strip_suffix(b"\n").unwrap_or(&buffer);
+                let end = end.strip_suffix(b"\r").unwrap_or(end);
+                Some(Ok(String::from_utf8_lossy(end).into_owned()))
+            }
+            Err(e) => Some(Err(e)),
+        }
+    })
+}
 
 /// One command: its optional numeric id, its name and its arguments.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -13,21 +33,30 @@ pub struct Command {
     pub args: Vec<String>,
 }
 
-/// Parses one input line after GTP's preprocessing (control characters dropped, tabs made
-/// spaces, `#` comments cut); `None` when nothing is left.
-pub fn parse_command(line: &str) -> Option<Command> {
-    let cleaned: String = line
-        .split('#')
+/// GTP's preprocessing of one input line (LF ends it): control characters (ASCII 0-31 and 127)
+/// other than HT dropped, CR among them, so CRLF input works; HT made a space; everything from
+/// `#` on cut.
+pub fn preprocess(line: &str) -> String {
+    line.split('#')
         .next()
         .unwrap_or("")
         .chars()
         .filter_map(|c| match c {
             '\t' => Some(' '),
-            c if c.is_control() => None,
+            c if c.is_ascii_control() => None,
             c => Some(c),
         })
-        .collect();
-    let mut words = cleaned.split_whitespace().map(str::to_string);
+        .collect()
+}
+
+/// Parses one input line after [`preprocess`]: words are separated by spaces (GTP's whitespace
+/// once tabs are spaces); `None` when no word is left (an empty line).
+pub fn parse_command(line: &str) -> Option<Command> {
+    let cleaned = preprocess(line);
+    let mut words = cleaned
+        .split(' ')
+        .filter(|w| !w.is_empty())
+        .map(str::to_string);
     let first = words.next()?;
     let (id, name) = if first.bytes().all(|b| b.is_ascii_digit()) {
         (Some(first), words.next().unwrap_or_default())

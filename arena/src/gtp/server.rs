@@ -3,14 +3,15 @@
 //! The server keeps the game (every position, so `undo` is exact) and tells the player each move,
 //! so any contestant works behind it, an external engine included. Either colour may move at any
 //! time, as GTP allows: in games with a pass, the other side is taken to have passed. Malformed
-//! input never stops it: every command gets exactly one response.
+//! input never stops it (bytes that are not UTF-8 included): every command gets exactly one
+//! response, `?` where it cannot be parsed; only `quit` and the end of the input end it.
 
 use std::io::{self, BufRead, Write};
 use std::time::Duration;
 
 use rzero_engine::{Action, Player};
 
-use super::protocol::{Command, parse_color, parse_command, response};
+use super::protocol::{Command, lossy_lines, parse_color, parse_command, response};
 use crate::games::ArenaGame;
 use crate::players::{Contestant, Turn};
 
@@ -36,6 +37,9 @@ const COMMANDS: [&str; 16] = [
 
 /// Moves assumed left in the main time, to split it into a time per move.
 const MOVES_IN_MAIN_TIME: f64 = 30.0;
+/// The longest time per move a clock gives (as long as a spec's `time=` may be): any longer
+/// would overflow the players' deadlines.
+const MAX_MOVE_SECONDS: f64 = 1e6;
 
 /// The clock the controller set: `time_settings` and the latest `time_left` per colour.
 #[derive(Clone, Copy, Debug, Default)]
@@ -63,8 +67,10 @@ impl Clock {
             Some((time, _)) => time / MOVES_IN_MAIN_TIME + per_stone,
             None => main / MOVES_IN_MAIN_TIME + per_stone,
         };
-        // Keep a margin for the protocol round trip.
-        Some(Duration::from_secs_f64((seconds * 0.9).max(0.05)))
+        // Keep a margin for the protocol round trip; `max` and `min` also tame NaN and infinity.
+        Some(Duration::from_secs_f64(
+            (seconds * 0.9).max(0.05).min(MAX_MOVE_SECONDS),
+        ))
     }
 }
 
@@ -101,7 +107,7 @@ pub fn serve<G: ArenaGame>(
         clock: Clock::default(),
     };
     server.new_game().map_err(io::Error::other)?;
-    for line in input.lines() {
+    for line in lossy_lines(input) {
         let Some(command) = parse_command(&line?) else {
             continue;
         };
@@ -301,11 +307,11 @@ impl<G: ArenaGame> Server<G> {
     }
 
     fn time_settings(&mut self, args: &[String]) -> Answer {
-        let (main, byo, stones) = match args {
-            [m, b, s] => (m.parse().ok(), b.parse().ok(), s.parse().ok()),
-            _ => (None, None, None),
+        let [main, byo, stones] = args else {
+            return Err("syntax error".into());
         };
-        let (Some(main), Some(byo), Some(stones)) = (main, byo, stones) else {
+        let (Some(main), Some(byo), Ok(stones)) = (seconds(main), seconds(byo), stones.parse())
+        else {
             return Err("syntax error".into());
         };
         if main < 0.0 || byo < 0.0 {
@@ -323,9 +329,14 @@ impl<G: ArenaGame> Server<G> {
             return Err("syntax error".into());
         };
         let player = parse_color(color).ok_or("invalid color")?;
-        let time: f64 = time.parse().map_err(|_| "syntax error")?;
+        let time = seconds(time).ok_or("syntax error")?;
         let stones: u32 = stones.parse().map_err(|_| "syntax error")?;
         self.clock.left[player.index()] = Some((time.max(0.0), stones));
         Ok(String::new())
     }
+}
+
+/// A clock's number of seconds: finite (`inf` and `NaN` parse as floats but are no time).
+fn seconds(text: &str) -> Option<f64> {
+    text.parse().ok().filter(|s: &f64| s.is_finite())
 }
