@@ -1,9 +1,13 @@
 //! `play` through a pipe: a whole connect-four game against a seeded fast engine, with a bad
 //! move, an undo and a hint; the transcript echoes the input; the end of the input ends cleanly.
+//! The first line names the opponent: every shipped model with its iteration, the fallback,
+//! checkpoints and other specs.
 
 mod support;
 
-use support::{play, stderr, stdout};
+use rzero_arena::models::MODELS;
+use rzero_games::tictactoe::TicTacToe;
+use support::{checkpoint, play, stderr, stdout};
 
 /// The person's lines: a bad move, a hint, an undo, then every column in turn until the game
 /// ends (full columns are refused and the next line tried), then `quit`.
@@ -56,7 +60,10 @@ fn new_swap_and_end_of_input() {
     let text = stdout(&result);
     assert!(result.status.success(), "{}", stderr(&result));
     // Playing second: the engine opens, then after swap it answers as O.
-    assert!(text.starts_with("moves in the game's notation"), "{text}");
+    assert!(
+        text.starts_with("Playing against the perfect solver\nmoves in the game's notation"),
+        "{text}"
+    );
     assert!(text.contains("new game: you play second (O)\n"), "{text}");
     assert!(text.contains("rzero (X) plays "), "{text}");
     assert!(text.contains("you now play first (X)"), "{text}");
@@ -69,4 +76,77 @@ fn new_swap_and_end_of_input() {
         text.ends_with("your move> \n"),
         "EOF ends the session: {text}"
     );
+}
+
+/// The first line of stdout (the terminal game) or stderr (`--gtp`) for `args` and a `quit`.
+fn first_line(args: &[&str]) -> String {
+    let result = play(args, "quit\n");
+    assert!(result.status.success(), "{}", stderr(&result));
+    let gtp = args.contains(&"--gtp");
+    let text = if gtp {
+        stderr(&result)
+    } else {
+        stdout(&result)
+    };
+    text.lines().next().unwrap_or_default().to_string()
+}
+
+#[test]
+fn the_first_line_names_each_shipped_model_with_its_iteration_and_simulations() {
+    for model in MODELS {
+        let meta: serde_json::Value = serde_json::from_slice(model.meta).unwrap();
+        let sims = model
+            .options
+            .split(',')
+            .find_map(|o| o.strip_prefix("sims="));
+        let want = format!(
+            "Playing against az:{} (iteration {}, {} simulations a move)",
+            model.name,
+            meta["iteration"],
+            sims.unwrap()
+        );
+        let size = model.size.to_string();
+        let mut args = vec!["--gtp", "--game", model.game];
+        if model.game == "go" {
+            args.extend(["--size", &size]);
+        }
+        assert_eq!(first_line(&args), want);
+        args.remove(0);
+        assert_eq!(first_line(&args), want, "the terminal game says it too");
+    }
+}
+
+#[test]
+fn the_first_line_names_the_fallback_checkpoints_and_other_players() {
+    // No model ships for 9x9 Go: rollout UCT.
+    let line = first_line(&["--gtp", "--game", "go"]);
+    let sims = line
+        .strip_prefix("Playing against rollout UCT (")
+        .and_then(|rest| rest.strip_suffix(" simulations a move; no model ships for go 9x9)"));
+    assert!(sims.is_some_and(|s| s.parse::<u32>().is_ok()), "{line}");
+
+    let dir = tempfile::tempdir().unwrap();
+    checkpoint(&TicTacToe::default(), dir.path(), 1, 17);
+    let spec = format!("az:{}:sims=8", dir.path().display());
+    let want = format!(
+        "Playing against az:{} (iteration 17, 8 simulations a move)",
+        dir.path().display()
+    );
+    assert_eq!(
+        first_line(&["--game", "tictactoe", "--player", &spec]),
+        want
+    );
+    let cases = [
+        ("mcts:sims=300", "rollout UCT (300 simulations a move)"),
+        ("mcts:time=0.5", "rollout UCT (0.5 s a move)"),
+        (
+            "mcts:time=2,sims=50",
+            "rollout UCT (2.0 s or 50 simulations a move)",
+        ),
+        ("random", "random"),
+    ];
+    for (spec, want) in cases {
+        let line = first_line(&["--game", "tictactoe", "--player", spec]);
+        assert_eq!(line, format!("Playing against {want}"));
+    }
 }

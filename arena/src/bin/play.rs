@@ -1,21 +1,25 @@
 //! `play`: a person plays the engine in the terminal, or the engine speaks GTP (`--gtp`).
 //!
 //! With no arguments: connect-four against the strongest player available (the shipped model;
-//! for boards without one, rollout UCT at about a second a move). Works over a plain pipe: when stdin
-//! is not a terminal each input line is echoed, so a transcript reads well.
+//! for boards without one, rollout UCT at about a second a move). The first line names the
+//! opponent (on stderr under `--gtp`, where stdout is the protocol's). Works over a plain pipe:
+//! when stdin is not a terminal each input line is echoed, so a transcript reads well.
 
 use std::io::{self, IsTerminal};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
 use rzero_arena::cli::{fail, parse_or_exit};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::gtp::server::serve;
-use rzero_arena::models::default_player;
+use rzero_arena::models::{default_player, strongest};
 use rzero_arena::players::build;
+use rzero_arena::players::network::resolve_checkpoint;
 use rzero_arena::session::{SessionOptions, run_session};
-use rzero_arena::spec::{Kind, PlayerSpec};
+use rzero_arena::spec::{AZ_SIMS, Kind, MCTS_SIMS, PlayerSpec};
 use rzero_engine::Player;
+use rzero_engine::network::checkpoint::read_meta;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Color {
@@ -53,6 +57,8 @@ struct Cli {
 /// The session or the GTP server, for the chosen game.
 struct Play {
     spec: PlayerSpec,
+    /// The line naming the opponent.
+    opponent: String,
     gtp: bool,
     human: Player,
     seed: u64,
@@ -65,8 +71,10 @@ impl GameTask for Play {
         let mut engine = build(&self.spec, &start)?;
         let (stdin, stdout) = (io::stdin(), io::stdout());
         let done = if self.gtp {
+            eprintln!("{}", self.opponent);
             serve(start, engine, self.seed, stdin.lock(), stdout.lock())
         } else {
+            println!("{}", self.opponent);
             let options = SessionOptions {
                 human: self.human,
                 echo: !stdin.is_terminal(),
@@ -80,6 +88,7 @@ impl GameTask for Play {
 
 fn run(cli: Cli) -> Result<(), String> {
     let game = GameChoice::new(&cli.game, cli.size, cli.komi)?;
+    let default = cli.player.is_none();
     let text = match cli.player {
         Some(text) => text,
         None => default_player(&game)?,
@@ -94,12 +103,58 @@ fn run(cli: Cli) -> Result<(), String> {
         Color::First => Player::First,
         Color::Second => Player::Second,
     };
+    let opponent = opponent(&spec, &game, default);
     game.run(Play {
         spec,
+        opponent,
         gtp: cli.gtp,
         human,
         seed: cli.seed,
     })
+}
+
+/// `Playing against ...`: the shipped model or checkpoint with its iteration, rollout UCT, each
+/// with its budget a move, or the spec as given. `default`: the spec is `play`'s own choice.
+fn opponent(spec: &PlayerSpec, game: &GameChoice, default: bool) -> String {
+    let what = match &spec.kind {
+        Kind::Az { path, sims, .. } => {
+            let name = match strongest(game) {
+                Some(model) if default => model.name.to_string(),
+                _ => path.display().to_string(),
+            };
+            let iteration = resolve_checkpoint(path)
+                .ok()
+                .and_then(|dir| read_meta(&dir).ok())
+                .map(|meta| format!("iteration {}, ", meta.iteration))
+                .unwrap_or_default();
+            format!(
+                "az:{name} ({iteration}{})",
+                budget(*sims, spec.time, AZ_SIMS)
+            )
+        }
+        Kind::Mcts { sims, .. } => {
+            let why = if default {
+                let size = game.size();
+                format!("; no model ships for {} {size}x{size}", game.name())
+            } else {
+                String::new()
+            };
+            format!("rollout UCT ({}{why})", budget(*sims, spec.time, MCTS_SIMS))
+        }
+        Kind::Solver => "the perfect solver".into(),
+        _ => spec.text.clone(),
+    };
+    format!("Playing against {what}")
+}
+
+/// A search's budget a move: its simulations, its time, or the raw policy.
+fn budget(sims: Option<u32>, time: Option<Duration>, default: u32) -> String {
+    match (sims, time) {
+        (Some(0), _) => "raw policy, no search".into(),
+        (Some(n), Some(t)) => format!("{:.1} s or {n} simulations a move", t.as_secs_f64()),
+        (None, Some(t)) => format!("{:.1} s a move", t.as_secs_f64()),
+        (sims, None) => format!("{} simulations a move", sims.unwrap_or(default)),
+    }
 }
 
 fn main() -> ExitCode {
