@@ -22,7 +22,7 @@ use rzero_selfplay::{GameKind, Overrides};
 
 /// Trains an AlphaZero network by self-play, in a run directory that can be resumed.
 #[derive(Parser, Debug)]
-#[command(name = "selfplay", args_conflicts_with_subcommands = true)]
+#[command(name = "selfplay", version, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Sub>,
