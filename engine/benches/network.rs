@@ -9,7 +9,8 @@
 //! Synthetic inputs, so no game is needed. `cargo bench -p rzero-engine --bench network`;
 //! `-- --quick` for a short run, `-- --only c4` / `-- --only go` for one net, `-- --train-only`,
 //! `-- --no-baseline` to skip the NCHW training baseline, `-- --no-tune` to leave the allocator
-//! as it is ([`rzero_engine::network::tune_allocator`]).
+//! as it is ([`rzero_engine::network::tune_allocator`]), `-- --csv` for machine-readable
+//! inference lines only (`ort_compare.py` runs them beside ONNX Runtime).
 
 use std::time::{Duration, Instant};
 
@@ -127,26 +128,85 @@ fn nchw_input(inputs: &[f32], n: usize, s: Shape, device: &Device) -> Tensor<4> 
     Tensor::from_data(data, device)
 }
 
-/// Forward passes: the shipped fused net (one and two threads), the same layout with batch norm
-/// unfolded, and the conventional NCHW net.
-fn bench_inference(name: &str, trainer: &Trainer, budget: &Budget, rng: &mut SmallRng) {
+/// Best throughput of `workers` threads each running `run` on its own (self-play's per-thread
+/// evaluators), all items summed.
+fn measure_workers(
+    budget: &Budget,
+    items: usize,
+    workers: usize,
+    run: impl Fn() + Sync,
+) -> (f64, f64) {
+    // Calls per worker and thread start, so the start is a small part of the time.
+    const CALLS: usize = 4;
+    measure(budget, items * workers * CALLS, || {
+        std::thread::scope(|s| {
+            for _ in 0..workers {
+                s.spawn(|| (0..CALLS).for_each(|_| run()));
+            }
+        });
+    })
+}
+
+/// Forward passes: the shipped net (CPU kernels; one thread, a batch split over two, two
+/// independent workers), the same weights as a tensor program (the form other devices run, and
+/// the CPU path before the kernels), batch norm unfolded, and the conventional NCHW net. With
+/// `csv`, only the first two, as `INFER,rzero-...` lines for `ort_compare.py`.
+fn bench_inference(
+    name: &str,
+    tag: &str,
+    trainer: &Trainer,
+    budget: &Budget,
+    rng: &mut SmallRng,
+    csv: bool,
+) {
     let config = trainer.net().config;
     let flops = config.flops_per_position() as f64;
     let device = Device::flex();
     let fused: InferenceNet = trainer.network();
+    let tensors = InferenceNet::tensor_program(trainer.net(), &device);
     let plain: Net = trainer.net().valid();
-    println!("{name}: inference ({:.1} MFLOP/position)", flops / 1e6);
+    if !csv {
+        println!("{name}: inference ({:.1} MFLOP/position)", flops / 1e6);
+    }
+    let line = |what: &str, batch: usize, rate: (f64, f64)| {
+        if csv {
+            println!("INFER,{what},{tag},{batch},{:.0}", rate.0);
+        } else {
+            report(what, batch, flops, rate);
+        }
+    };
     for batch in [1, 16, 64, 256] {
         let inputs = random_inputs(batch, config.input, rng);
-        let rate = measure(budget, batch, || {
-            std::hint::black_box(fused.predict(&inputs, batch));
-        });
-        report("rows, fused BN", batch, flops, rate);
-        if batch > 1 {
-            let rate = measure(budget, batch, || {
-                std::hint::black_box(fused.predict_threads(&inputs, batch, 2));
-            });
-            report("  same, 2 threads", batch, flops, rate);
+        let predict = |net: &InferenceNet, threads: usize| {
+            std::hint::black_box(net.predict_threads(&inputs, batch, threads));
+        };
+        line(
+            "rzero-t1",
+            batch,
+            measure(budget, batch, || predict(&fused, 1)),
+        );
+        line(
+            "rzero-t2",
+            batch,
+            measure(budget, batch, || predict(&fused, 2)),
+        );
+        line(
+            "rzero-2workers",
+            batch,
+            measure_workers(budget, batch, 2, || predict(&fused, 1)),
+        );
+        line(
+            "tensors-t1",
+            batch,
+            measure(budget, batch, || predict(&tensors, 1)),
+        );
+        line(
+            "tensors-t2",
+            batch,
+            measure(budget, batch, || predict(&tensors, 2)),
+        );
+        if csv {
+            continue;
         }
         let rate = measure(budget, batch, || {
             std::hint::black_box(plain.predict(&inputs, batch));
@@ -205,6 +265,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let quick = args.iter().any(|a| a == "--quick");
     let train_only = args.iter().any(|a| a == "--train-only");
+    let csv = args.iter().any(|a| a == "--csv");
     let only = args
         .iter()
         .position(|a| a == "--only")
@@ -264,8 +325,10 @@ fn main() {
                 .expect("finite");
         }
         if !train_only {
-            bench_inference(&label, &trainer, &budget, &mut rng);
+            bench_inference(&label, name, &trainer, &budget, &mut rng, csv);
         }
-        bench_training(&label, &mut trainer, &budget, &mut rng);
+        if !csv {
+            bench_training(&label, &mut trainer, &budget, &mut rng);
+        }
     }
 }

@@ -16,8 +16,9 @@ use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
-use super::NetError;
 use super::config::NetConfig;
+use super::error::NetError;
+pub use super::hash::fnv1a;
 use super::model::Net;
 use super::train::{TrainConfig, Trainer};
 use crate::game::Game;
@@ -71,13 +72,6 @@ impl CheckpointMeta {
             weights_hash: String::new(),
         }
     }
-}
-
-/// 64-bit FNV-1a of `bytes`.
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
 }
 
 /// A stable hash of any serialisable configuration, as 16 hex digits: FNV-1a of its JSON form

@@ -7,8 +7,8 @@ use crate::evaluator::Evaluator;
 use crate::game::{Action, Game};
 use crate::symmetry::Symmetry;
 
-use super::NetError;
 use super::cache::EvalCache;
+use super::error::NetError;
 use super::fused::InferenceNet;
 
 /// Which of the game's symmetries a [`NetEvaluator`] shows the network a position under (the

@@ -2,8 +2,11 @@
 //!
 //! In eval mode batch norm is an affine map per channel, so it merges into the preceding
 //! convolution's weights and a bias: one pass over the activations per layer instead of two,
-//! and never an autodiff graph. The result is a plain tensor program that runs on whatever device
-//! the weights live on.
+//! and never an autodiff graph. On the CPU the folded weights are packed for the hand-written
+//! kernels of [`super::cpu`]; on any other device they run as a plain tensor program on the
+//! device the weights live on.
+
+use std::sync::Arc;
 
 use burn::module::Module;
 use burn::nn::{BatchNorm, Linear};
@@ -11,79 +14,58 @@ use burn::tensor::activation::relu;
 use burn::tensor::{Device, Tensor, TensorData};
 
 use super::config::NetConfig;
-use super::layers::{Taps, input_rows, weight_matrix};
+use super::cpu::{CpuNet, HostConv, HostLinear, HostNet};
+use super::kernels::Isa;
+use super::layers::{Taps, host_vec, input_rows, weight_matrix};
 use super::model::{ConvBn, Net};
 
-/// A convolution as a `[k * k * C_in, C_out]` matrix and a bias, batch norm folded in.
-#[derive(Clone, Debug)]
-struct FusedConv {
-    weight: Tensor<2>,
-    bias: Tensor<2>,
-    three_by_three: bool,
-}
-
-impl FusedConv {
-    fn forward(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
-        let y = if self.three_by_three {
-            taps.conv3x3(x, &self.weight)
-        } else {
-            x.matmul(self.weight.clone())
-        };
-        y + self.bias.clone()
-    }
-}
-
-/// A linear layer's weight `[in, out]` and bias `[1, out]`.
-#[derive(Clone, Debug)]
-struct Dense {
-    weight: Tensor<2>,
-    bias: Tensor<2>,
-}
-
-impl Dense {
-    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
-        x.matmul(self.weight.clone()) + self.bias.clone()
-    }
-}
-
-/// The network in inference form (eval-mode batch norm folded in). Cheap to clone: the tensors
+/// The network in inference form (eval-mode batch norm folded in). Cheap to clone: the weights
 /// are shared.
 #[derive(Clone, Debug)]
 pub struct InferenceNet {
     config: NetConfig,
     device: Device,
-    stem: FusedConv,
-    blocks: Vec<(FusedConv, FusedConv)>,
-    policy_conv: FusedConv,
-    policy_fc: Dense,
-    value_conv: FusedConv,
-    value_fc: Dense,
-    value_out: Dense,
-    /// The gather for a full chunk of positions, built once.
-    chunk_taps: Taps,
+    engine: Engine,
+}
+
+/// How the folded network runs.
+#[derive(Clone, Debug)]
+enum Engine {
+    /// Packed for the CPU kernels.
+    Cpu(Arc<CpuNet>),
+    /// As tensor operations on the weights' device.
+    Tensors(Arc<TensorNet>),
 }
 
 impl InferenceNet {
-    /// Folds `net` (in any mode: its running statistics are used) onto `device`.
+    /// Folds `net` (in any mode: its running statistics are used) onto `device`: the CPU kernels
+    /// for the CPU device, tensor operations elsewhere.
     pub fn from_net(net: &Net, device: &Device) -> InferenceNet {
-        let net = net.valid();
-        let fold = |layer: &ConvBn| fold(layer, device);
-        let full = Taps::chunk_positions(net.config.input);
+        if device.clone().inner() == Device::flex() {
+            InferenceNet::on_cpu(net, Isa::detect())
+        } else {
+            InferenceNet::tensor_program(net, device)
+        }
+    }
+
+    /// Folds `net` into a tensor program on `device`, whatever the device (the form every
+    /// non-CPU device runs; on the CPU, a baseline for the kernels).
+    pub fn tensor_program(net: &Net, device: &Device) -> InferenceNet {
+        let layers = Folded::new(net);
         InferenceNet {
             config: net.config,
             device: device.clone(),
-            stem: fold(&net.stem),
-            blocks: net
-                .blocks
-                .iter()
-                .map(|b| (fold(&b.a), fold(&b.b)))
-                .collect(),
-            policy_conv: fold(&net.policy_conv),
-            policy_fc: dense(&net.policy_fc, device),
-            value_conv: fold(&net.value_conv),
-            value_fc: dense(&net.value_fc, device),
-            value_out: dense(&net.value_out, device),
-            chunk_taps: Taps::new(full, net.config.input, device),
+            engine: Engine::Tensors(Arc::new(TensorNet::new(&layers, device))),
+        }
+    }
+
+    /// Folds `net` for the CPU kernels of `isa`.
+    pub(crate) fn on_cpu(net: &Net, isa: Isa) -> InferenceNet {
+        let layers = Folded::new(net);
+        InferenceNet {
+            config: net.config,
+            device: Device::flex(),
+            engine: Engine::Cpu(Arc::new(CpuNet::with_isa(&layers.host(), isa))),
         }
     }
 
@@ -97,54 +79,23 @@ impl InferenceNet {
         &self.device
     }
 
-    /// Policy logits `[N, A]` and values in [-1, 1] `[N, 1]` for `taps.len()` positions given as
-    /// `[N * cells, planes]` rows.
-    pub fn forward(&self, x: Tensor<2>, taps: &Taps) -> (Tensor<2>, Tensor<2>) {
-        let n = taps.len();
-        let mut x = relu(self.stem.forward(x, taps));
-        for (a, b) in &self.blocks {
-            let h = relu(a.forward(x.clone(), taps));
-            x = relu(b.forward(h, taps) + x);
-        }
-        let cells = self.config.input.cells();
-        let p = relu(self.policy_conv.forward(x.clone(), taps));
-        let p = p.reshape([n, cells * self.config.size.policy_channels]);
-        let v = relu(self.value_conv.forward(x, taps));
-        let v = relu(
-            self.value_fc
-                .forward(v.reshape([n, cells * self.config.size.value_channels])),
-        );
-        (self.policy_fc.forward(p), self.value_out.forward(v).tanh())
-    }
-
     /// Runs `n` encoded positions (`inputs.len() == n * planes * H * W`, each laid out as
     /// [`crate::Game::encode`] writes it) and returns the logits (`n * A`, row-major) and values
-    /// (`n`) on the host. Large batches run in chunks that keep each layer's data in cache.
+    /// (`n`) on the host.
     pub fn predict(&self, inputs: &[f32], n: usize) -> (Vec<f32>, Vec<f32>) {
-        let s = self.config.input;
-        let per = self.chunk_taps.len();
-        let (mut logits, mut values) = (Vec::new(), Vec::new());
-        for (k, chunk) in inputs[..n * s.len()].chunks(per * s.len()).enumerate() {
-            let m = chunk.len() / s.len();
-            let tail;
-            let taps = if m == per {
-                &self.chunk_taps
-            } else {
-                tail = Taps::new(m, s, &self.device);
-                &tail
-            };
-            let (l, v) = self.forward(input_rows(chunk, m, s, &self.device), taps);
-            if k == 0 && m == n {
-                return (host_vec(l), host_vec(v));
+        match &self.engine {
+            Engine::Cpu(cpu) => {
+                let (mut logits, mut values) = self.outputs(n);
+                cpu.predict_into(inputs, n, &mut logits, &mut values);
+                (logits, values)
             }
-            logits.extend_from_slice(&host_vec(l));
-            values.extend_from_slice(&host_vec(v));
+            Engine::Tensors(t) => t.predict(inputs, n, &self.device),
         }
-        (logits, values)
     }
 
-    /// [`InferenceNet::predict`] with the batch split over up to `threads` threads, each running
-    /// its share through the network. This parallelises a CPU backend without threads of its own.
+    /// [`InferenceNet::predict`] with the batch split over up to `threads` threads (the rayon
+    /// pool's, which keep their buffers between calls), each running its share through the
+    /// network.
     pub fn predict_threads(
         &self,
         inputs: &[f32],
@@ -155,37 +106,78 @@ impl InferenceNet {
         if threads == 1 {
             return self.predict(inputs, n);
         }
-        let len = self.config.input.len();
+        let (len, a) = (self.config.input.len(), self.config.num_actions);
+        let (mut logits, mut values) = self.outputs(n);
         let per = n.div_ceil(threads);
-        let parts: Vec<(Vec<f32>, Vec<f32>)> = std::thread::scope(|scope| {
-            let handles: Vec<_> = inputs[..n * len]
-                .chunks(per * len)
-                .map(|chunk| scope.spawn(move || self.predict(chunk, chunk.len() / len)))
-                .collect();
-            handles
-                .into_iter()
-                .map(|h| h.join().expect("network thread panicked"))
-                .collect()
+        let parts = inputs[..n * len]
+            .chunks(per * len)
+            .zip(logits.chunks_mut(per * a))
+            .zip(values.chunks_mut(per));
+        rayon::scope(|scope| {
+            for ((input, logits), values) in parts {
+                scope.spawn(move |_| {
+                    let (l, v) = self.predict(input, values.len());
+                    logits.copy_from_slice(&l);
+                    values.copy_from_slice(&v);
+                });
+            }
         });
-        let (mut logits, mut values) = (Vec::new(), Vec::new());
-        for (l, v) in parts {
-            logits.extend_from_slice(&l);
-            values.extend_from_slice(&v);
-        }
         (logits, values)
+    }
+
+    fn outputs(&self, n: usize) -> (Vec<f32>, Vec<f32>) {
+        (vec![0.0; n * self.config.num_actions], vec![0.0; n])
     }
 }
 
-/// Reads a float tensor back to the host.
-pub(crate) fn host_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data()
-        .try_into_vec::<f32>()
-        .expect("network tensors are f32")
+/// A folded network's layers on the host.
+struct Folded {
+    config: NetConfig,
+    stem: HostConv,
+    blocks: Vec<(HostConv, HostConv)>,
+    policy_conv: HostConv,
+    value_conv: HostConv,
+    policy_fc: HostLinear,
+    value_fc: HostLinear,
+    value_out: HostLinear,
+}
+
+impl Folded {
+    fn new(net: &Net) -> Folded {
+        let net = net.valid();
+        Folded {
+            config: net.config,
+            stem: fold(&net.stem),
+            blocks: net
+                .blocks
+                .iter()
+                .map(|b| (fold(&b.a), fold(&b.b)))
+                .collect(),
+            policy_conv: fold(&net.policy_conv),
+            value_conv: fold(&net.value_conv),
+            policy_fc: linear(&net.policy_fc),
+            value_fc: linear(&net.value_fc),
+            value_out: linear(&net.value_out),
+        }
+    }
+
+    fn host(&self) -> HostNet<'_> {
+        HostNet {
+            config: self.config,
+            stem: &self.stem,
+            blocks: self.blocks.iter().map(|(a, b)| (a, b)).collect(),
+            policy_conv: &self.policy_conv,
+            value_conv: &self.value_conv,
+            policy_fc: &self.policy_fc,
+            value_fc: &self.value_fc,
+            value_out: &self.value_out,
+        }
+    }
 }
 
 /// Merges eval-mode batch norm into the convolution before it: `w' = w * s`,
 /// `b' = beta - mean * s` with `s = gamma / sqrt(var + eps)` per output channel.
-fn fold(layer: &ConvBn, device: &Device) -> FusedConv {
+fn fold(layer: &ConvBn) -> HostConv {
     let weight = layer.weight.val();
     let dims = weight.dims();
     let mut w = host_vec(weight);
@@ -194,11 +186,10 @@ fn fold(layer: &ConvBn, device: &Device) -> FusedConv {
     for (row, s) in w.chunks_exact_mut(per_out).zip(&scale) {
         row.iter_mut().for_each(|x| *x *= s);
     }
-    let w = Tensor::<4>::from_data(TensorData::new(w, dims), device);
-    FusedConv {
-        weight: weight_matrix(w),
-        bias: Tensor::from_data(TensorData::new(bias, [1, dims[0]]), device),
-        three_by_three: dims[2] == 3,
+    HostConv {
+        weight: w,
+        bias,
+        dims,
     }
 }
 
@@ -217,15 +208,227 @@ fn bn_affine(bn: &BatchNorm) -> (Vec<f32>, Vec<f32>) {
     (scale, shift)
 }
 
-fn dense(layer: &Linear, device: &Device) -> Dense {
+fn linear(layer: &Linear) -> HostLinear {
     let weight = layer.weight.val();
     let dims = weight.dims();
     let bias = match &layer.bias {
         Some(b) => host_vec(b.val()),
         None => vec![0.0; dims[1]],
     };
-    Dense {
-        weight: Tensor::from_data(TensorData::new(host_vec(weight), dims), device),
-        bias: Tensor::from_data(TensorData::new(bias, [1, dims[1]]), device),
+    HostLinear {
+        weight: host_vec(weight),
+        bias,
+        dims,
+    }
+}
+
+/// A convolution as a `[k * k * C_in, C_out]` matrix and a bias, batch norm folded in.
+#[derive(Clone, Debug)]
+struct FusedConv {
+    weight: Tensor<2>,
+    bias: Tensor<2>,
+    three_by_three: bool,
+}
+
+impl FusedConv {
+    fn new(conv: &HostConv, device: &Device) -> FusedConv {
+        let w = Tensor::<4>::from_data(TensorData::new(conv.weight.clone(), conv.dims), device);
+        FusedConv {
+            weight: weight_matrix(w),
+            bias: Tensor::from_data(
+                TensorData::new(conv.bias.clone(), [1, conv.dims[0]]),
+                device,
+            ),
+            three_by_three: conv.dims[2] == 3,
+        }
+    }
+
+    fn forward(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
+        let y = if self.three_by_three {
+            taps.conv3x3(x, &self.weight)
+        } else {
+            x.matmul(self.weight.clone())
+        };
+        y + self.bias.clone()
+    }
+}
+
+/// A linear layer's weight `[in, out]` and bias `[1, out]`.
+#[derive(Clone, Debug)]
+struct Dense {
+    weight: Tensor<2>,
+    bias: Tensor<2>,
+}
+
+impl Dense {
+    fn new(layer: &HostLinear, device: &Device) -> Dense {
+        Dense {
+            weight: Tensor::from_data(TensorData::new(layer.weight.clone(), layer.dims), device),
+            bias: Tensor::from_data(
+                TensorData::new(layer.bias.clone(), [1, layer.dims[1]]),
+                device,
+            ),
+        }
+    }
+
+    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        x.matmul(self.weight.clone()) + self.bias.clone()
+    }
+}
+
+/// The folded network as tensors on a device.
+#[derive(Debug)]
+struct TensorNet {
+    config: NetConfig,
+    stem: FusedConv,
+    blocks: Vec<(FusedConv, FusedConv)>,
+    policy_conv: FusedConv,
+    policy_fc: Dense,
+    value_conv: FusedConv,
+    value_fc: Dense,
+    value_out: Dense,
+    /// The gather for a full chunk of positions, built once.
+    chunk_taps: Taps,
+}
+
+impl TensorNet {
+    fn new(f: &Folded, device: &Device) -> TensorNet {
+        let conv = |c: &HostConv| FusedConv::new(c, device);
+        TensorNet {
+            config: f.config,
+            stem: conv(&f.stem),
+            blocks: f.blocks.iter().map(|(a, b)| (conv(a), conv(b))).collect(),
+            policy_conv: conv(&f.policy_conv),
+            policy_fc: Dense::new(&f.policy_fc, device),
+            value_conv: conv(&f.value_conv),
+            value_fc: Dense::new(&f.value_fc, device),
+            value_out: Dense::new(&f.value_out, device),
+            chunk_taps: Taps::new(
+                Taps::chunk_positions(f.config.input),
+                f.config.input,
+                device,
+            ),
+        }
+    }
+
+    /// Policy logits `[N, A]` and values in [-1, 1] `[N, 1]` for `taps.len()` positions given as
+    /// `[N * cells, planes]` rows.
+    fn forward(&self, x: Tensor<2>, taps: &Taps) -> (Tensor<2>, Tensor<2>) {
+        let n = taps.len();
+        let mut x = relu(self.stem.forward(x, taps));
+        for (a, b) in &self.blocks {
+            let h = relu(a.forward(x.clone(), taps));
+            x = relu(b.forward(h, taps) + x);
+        }
+        let cells = self.config.input.cells();
+        let p = relu(self.policy_conv.forward(x.clone(), taps));
+        let p = p.reshape([n, cells * self.config.size.policy_channels]);
+        let v = relu(self.value_conv.forward(x, taps));
+        let v = relu(
+            self.value_fc
+                .forward(v.reshape([n, cells * self.config.size.value_channels])),
+        );
+        (self.policy_fc.forward(p), self.value_out.forward(v).tanh())
+    }
+
+    /// [`InferenceNet::predict`] in chunks that keep each layer's data in cache.
+    fn predict(&self, inputs: &[f32], n: usize, device: &Device) -> (Vec<f32>, Vec<f32>) {
+        let s = self.config.input;
+        let per = self.chunk_taps.len();
+        let (mut logits, mut values) = (Vec::new(), Vec::new());
+        for chunk in inputs[..n * s.len()].chunks(per * s.len()) {
+            let m = chunk.len() / s.len();
+            let tail;
+            let taps = if m == per {
+                &self.chunk_taps
+            } else {
+                tail = Taps::new(m, s, device);
+                &tail
+            };
+            let (l, v) = self.forward(input_rows(chunk, m, s, device), taps);
+            logits.extend_from_slice(&host_vec(l));
+            values.extend_from_slice(&host_vec(v));
+        }
+        (logits, values)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::game::Shape;
+    use crate::network::{NetSize, TrainConfig, Trainer};
+
+    /// A net of `size` for `input` with a few training steps behind it, so batch norm's running
+    /// statistics are not the identity.
+    fn trained(input: Shape, actions: usize, size: NetSize) -> Net {
+        let config = NetConfig {
+            input,
+            num_actions: actions,
+            size,
+        };
+        let mut trainer = Trainer::new(config, TrainConfig::default(), 3).expect("valid");
+        let n = 32;
+        let inputs: Vec<f32> = (0..n * input.len())
+            .map(|i| ((i * 7 + i / 5) % 3 == 0) as u8 as f32)
+            .collect();
+        let batch = crate::network::Batch {
+            inputs,
+            policy: (0..n * actions)
+                .map(|i| if i % actions == 0 { 1.0 } else { 0.0 })
+                .collect(),
+            value: (0..n).map(|i| (i % 3) as f32 - 1.0).collect(),
+            mask: vec![true; n * actions],
+        };
+        for _ in 0..3 {
+            trainer.step(&batch).expect("finite");
+        }
+        trainer.net().valid()
+    }
+
+    #[test]
+    fn every_engine_matches_the_plain_net() {
+        let shape = |planes, height, width| Shape {
+            planes,
+            height,
+            width,
+        };
+        let mut odd = NetSize::new(2, 40);
+        (odd.policy_channels, odd.value_channels, odd.value_hidden) = (3, 5, 20);
+        let nets = [
+            (shape(2, 6, 7), 7, NetSize::new(2, 64)),
+            (shape(17, 9, 9), 82, NetSize::new(1, 64)),
+            (shape(2, 3, 3), 9, NetSize::new(2, 32)),
+            (shape(3, 5, 4), 11, odd),
+        ];
+        for (input, actions, size) in nets {
+            let net = trained(input, actions, size);
+            let n = 70;
+            let inputs: Vec<f32> = (0..n * input.len())
+                .map(|i| ((i * 13 + i / 7) % 4 == 0) as u8 as f32)
+                .collect();
+            let (want_p, want_v) = net.predict(&inputs, n);
+            let engines = [
+                InferenceNet::on_cpu(&net, Isa::detect()),
+                InferenceNet::on_cpu(&net, Isa::Portable),
+                InferenceNet::tensor_program(&net, &Device::flex()),
+            ];
+            for engine in engines {
+                for threads in [1, 3] {
+                    let (p, v) = engine.predict_threads(&inputs, n, threads);
+                    let close = |a: &[f32], b: &[f32]| {
+                        a.iter()
+                            .zip(b)
+                            .all(|(x, y)| (x - y).abs() < 1e-4 * (1.0 + y.abs()))
+                    };
+                    assert_eq!((p.len(), v.len()), (want_p.len(), want_v.len()));
+                    assert!(
+                        close(&p, &want_p) && close(&v, &want_v),
+                        "{input:?} {size:?} {:?}",
+                        engine.engine
+                    );
+                }
+            }
+        }
     }
 }

@@ -150,3 +150,10 @@ pub fn input_rows(inputs: &[f32], n: usize, shape: Shape, device: &Device) -> Te
         device,
     )
 }
+
+/// Reads a float tensor back to the host.
+pub fn host_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data()
+        .try_into_vec::<f32>()
+        .expect("network tensors are f32")
+}

@@ -4,7 +4,9 @@
 //!   shapes) and its FLOP count;
 //! - [`model`]: the trainable [`Net`];
 //! - [`layers`]: convolutions as matrix products on channels-last rows;
-//! - [`fused`]: [`InferenceNet`], the eval-mode net with batch norm folded into the convolutions;
+//! - [`fused`]: [`InferenceNet`], the eval-mode net with batch norm folded into the convolutions,
+//!   run on the CPU by `cpu` (weights packed once, buffers reused) with the vector kernels of
+//!   `kernels` and the Winograd 3x3 convolutions of `winograd`;
 //! - [`evaluator`]: [`NetEvaluator`], the batched, masked, cached [`crate::Evaluator`];
 //! - [`train`]: the loss, optimizers, learning-rate schedules and the [`Trainer`];
 //! - [`checkpoint`]: atomic checkpoint directories with checked metadata;
@@ -12,6 +14,10 @@
 //!
 //! Models carry no backend type: the device is picked at run time (`Device::flex()` on the CPU by
 //! default), so a GPU build only changes the device passed in.
+//!
+//! Modules depend downwards only: `hash`, `error` and `config` at the bottom, then `kernels`,
+//! `winograd`, `cpu`, `layers`, `model`, `fused`, `train`, `checkpoint`, and `cache` and
+//! `evaluator` on top.
 
 /// Burn, re-exported so dependents use the same version and features (for `Device`, tensors).
 pub use burn;
@@ -20,23 +26,23 @@ pub mod allocator;
 pub mod cache;
 pub mod checkpoint;
 pub mod config;
+mod cpu;
+mod error;
 pub mod evaluator;
 pub mod fused;
+mod hash;
+mod kernels;
 pub mod layers;
 pub mod model;
 pub mod train;
+mod winograd;
 
 pub use allocator::tune_allocator;
 pub use cache::EvalCache;
 pub use checkpoint::{CheckpointMeta, config_hash};
 pub use config::{NetConfig, NetSize};
+pub use error::NetError;
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
 pub use model::Net;
 pub use train::{Batch, Losses, LrSchedule, OptimizerKind, TrainConfig, Trainer, value_target};
-
-/// A network error with a one-line message fit for a person: a mismatched or corrupt checkpoint,
-/// a malformed batch, a bad configuration.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{0}")]
-pub struct NetError(pub String);

@@ -18,7 +18,8 @@ use rand::rngs::SmallRng;
 use rand_distr::{Distribution, Normal};
 
 use super::config::NetConfig;
-use super::layers::{Taps, weight_matrix};
+use super::hash::fnv1a;
+use super::layers::{Taps, host_vec, input_rows, weight_matrix};
 
 /// A convolution without bias followed by batch normalisation.
 #[derive(Module, Debug)]
@@ -174,12 +175,9 @@ impl Net {
         let net = self.valid();
         let device = net.devices().first().cloned().unwrap_or_else(Device::flex);
         let taps = Taps::new(n, self.config.input, &device);
-        let x = super::layers::input_rows(inputs, n, self.config.input, &device);
+        let x = input_rows(inputs, n, self.config.input, &device);
         let out = net.forward(x, &taps);
-        (
-            super::fused::host_vec(out.logits),
-            super::fused::host_vec(out.value),
-        )
+        (host_vec(out.logits), host_vec(out.value))
     }
 
     /// Replaces every parameter id by one derived from the parameter's path, so the same
@@ -240,7 +238,7 @@ impl ModuleMapper for StableIds {
 
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let (_, value, mapper) = param.consume();
-        let id = super::checkpoint::fnv1a(self.path.join(".").as_bytes());
+        let id = fnv1a(self.path.join(".").as_bytes());
         Param::from_mapped_value(ParamId::from(id), value, mapper)
     }
 }

@@ -12,8 +12,8 @@ use burn::tensor::activation::log_softmax;
 use burn::tensor::{Bool, Device, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
 
-use super::NetError;
 use super::config::NetConfig;
+use super::error::NetError;
 use super::fused::InferenceNet;
 use super::layers::{Taps, input_rows};
 use super::model::Net;

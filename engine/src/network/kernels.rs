@@ -1,0 +1,349 @@
+//! Vector arithmetic and the matrix product at the heart of the CPU inference path.
+//!
+//! Every kernel is written once, generic over a [`Vector`] of [`LANES`] floats, and instantiated
+//! twice: with AVX-512 registers (picked at run time where the CPU has them) and with plain arrays
+//! that any CPU runs. The product keeps a tile of `R` rows by `NB` vectors of output in registers
+//! and streams the shared dimension through them: per step, `NB` weight loads and `R` broadcasts
+//! feed `R * NB` fused multiply-adds, so it runs at the CPU's multiply-add rate.
+
+/// Floats per vector. Packed weight matrices pad their columns to a multiple of this.
+pub const LANES: usize = 16;
+
+/// `n` rounded up to whole vectors.
+pub fn padded(n: usize) -> usize {
+    n.div_ceil(LANES) * LANES
+}
+
+/// The instruction set the kernels run with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// 512-bit registers and fused multiply-add (x86-64 with AVX-512F).
+    Avx512,
+    /// Plain arrays, for any CPU.
+    Portable,
+}
+
+impl Isa {
+    /// The best the running CPU supports.
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return Isa::Avx512;
+        }
+        Isa::Portable
+    }
+}
+
+/// `LANES` floats in a register (or an array standing in for one). Loads and stores take raw
+/// pointers to `LANES` readable (writable) floats.
+pub trait Vector: Copy {
+    /// All zeros.
+    fn zero() -> Self;
+    /// `x` in every lane.
+    fn splat(x: f32) -> Self;
+    /// # Safety
+    /// `p` points to `LANES` readable floats.
+    unsafe fn load(p: *const f32) -> Self;
+    /// # Safety
+    /// `p` points to `LANES` writable floats.
+    unsafe fn store(self, p: *mut f32);
+    /// `self * b + c`.
+    fn mul_add(self, b: Self, c: Self) -> Self;
+    /// Lane-wise sum.
+    fn add(self, b: Self) -> Self;
+    /// Lane-wise difference.
+    fn sub(self, b: Self) -> Self;
+    /// Lane-wise `max(self, 0)`.
+    fn relu(self) -> Self;
+}
+
+/// The portable vector: an array the compiler vectorises as it can.
+#[derive(Clone, Copy)]
+pub struct Lanes([f32; LANES]);
+
+impl Lanes {
+    fn map2(self, b: Lanes, f: impl Fn(f32, f32) -> f32) -> Lanes {
+        Lanes(std::array::from_fn(|i| f(self.0[i], b.0[i])))
+    }
+}
+
+impl Vector for Lanes {
+    #[inline(always)]
+    fn zero() -> Self {
+        Lanes([0.0; LANES])
+    }
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Lanes([x; LANES])
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f32) -> Self {
+        // SAFETY: the caller guarantees LANES readable floats.
+        Lanes(unsafe { p.cast::<[f32; LANES]>().read_unaligned() })
+    }
+    #[inline(always)]
+    unsafe fn store(self, p: *mut f32) {
+        // SAFETY: the caller guarantees LANES writable floats.
+        unsafe { p.cast::<[f32; LANES]>().write_unaligned(self.0) }
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // Not `f32::mul_add`: without hardware FMA that is a slow library call.
+        Lanes(std::array::from_fn(|i| self.0[i] * b.0[i] + c.0[i]))
+    }
+    #[inline(always)]
+    fn add(self, b: Self) -> Self {
+        self.map2(b, |x, y| x + y)
+    }
+    #[inline(always)]
+    fn sub(self, b: Self) -> Self {
+        self.map2(b, |x, y| x - y)
+    }
+    #[inline(always)]
+    fn relu(self) -> Self {
+        Lanes(self.0.map(|x| x.max(0.0)))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use avx512::Zmm;
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use std::arch::x86_64::*;
+
+    use super::Vector;
+
+    /// An AVX-512 register. Only used inside functions compiled for AVX-512F, after
+    /// [`super::Isa::detect`] found it.
+    #[derive(Clone, Copy)]
+    pub struct Zmm(__m512);
+
+    // SAFETY (every method): these run only inlined into `#[target_feature(enable = "avx512f")]`
+    // functions, which are called only when the CPU has AVX-512F.
+    impl Vector for Zmm {
+        #[inline(always)]
+        fn zero() -> Self {
+            Zmm(unsafe { _mm512_setzero_ps() })
+        }
+        #[inline(always)]
+        fn splat(x: f32) -> Self {
+            Zmm(unsafe { _mm512_set1_ps(x) })
+        }
+        #[inline(always)]
+        unsafe fn load(p: *const f32) -> Self {
+            Zmm(unsafe { _mm512_loadu_ps(p) })
+        }
+        #[inline(always)]
+        unsafe fn store(self, p: *mut f32) {
+            unsafe { _mm512_storeu_ps(p, self.0) }
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            Zmm(unsafe { _mm512_fmadd_ps(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            Zmm(unsafe { _mm512_add_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn sub(self, b: Self) -> Self {
+            Zmm(unsafe { _mm512_sub_ps(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn relu(self) -> Self {
+            Zmm(unsafe { _mm512_max_ps(self.0, _mm512_setzero_ps()) })
+        }
+    }
+}
+
+/// [`matmul`] with the vector type of `isa` (for callers outside a kernel).
+#[cfg(test)]
+#[allow(clippy::too_many_arguments)]
+pub fn matmul_with(
+    isa: Isa,
+    a: Rows,
+    rows: usize,
+    k: usize,
+    w: &[f32],
+    cols: usize,
+    out: &mut [f32],
+    out_stride: usize,
+) {
+    match isa {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `Isa::Avx512` is only detected on CPUs with AVX-512F.
+        Isa::Avx512 => unsafe { matmul_avx512(a, rows, k, w, cols, out, out_stride) },
+        _ => matmul::<Lanes>(a, rows, k, w, cols, out, out_stride),
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+#[target_feature(enable = "avx512f")]
+fn matmul_avx512(
+    a: Rows,
+    rows: usize,
+    k: usize,
+    w: &[f32],
+    cols: usize,
+    out: &mut [f32],
+    out_stride: usize,
+) {
+    matmul::<Zmm>(a, rows, k, w, cols, out, out_stride)
+}
+
+/// A matrix operand: `rows` rows of which row `r` starts at `ptr + r * stride`.
+#[derive(Clone, Copy)]
+pub struct Rows<'a> {
+    /// The data.
+    pub data: &'a [f32],
+    /// Floats from one row's start to the next.
+    pub stride: usize,
+}
+
+/// `out = a * w` for `rows` rows of `a` (`k` columns each) and `w` a `[k, cols]` row-major matrix
+/// (`cols` a multiple of [`LANES`]); `out` rows are `stride` apart.
+#[inline(always)]
+pub fn matmul<V: Vector>(
+    a: Rows,
+    rows: usize,
+    k: usize,
+    w: &[f32],
+    cols: usize,
+    out: &mut [f32],
+    out_stride: usize,
+) {
+    debug_assert!(cols % LANES == 0 && w.len() >= k * cols);
+    debug_assert!(rows == 0 || a.data.len() >= (rows - 1) * a.stride + k);
+    debug_assert!(rows == 0 || out.len() >= (rows - 1) * out_stride + cols);
+    let mut col = 0;
+    while col < cols {
+        match (cols - col) / LANES {
+            1 => col_panel::<V, 12, 1>(a, rows, k, w, cols, col, out, out_stride),
+            2 => col_panel::<V, 12, 2>(a, rows, k, w, cols, col, out, out_stride),
+            3 => col_panel::<V, 8, 3>(a, rows, k, w, cols, col, out, out_stride),
+            _ => col_panel::<V, 6, 4>(a, rows, k, w, cols, col, out, out_stride),
+        }
+        col += LANES * 4;
+    }
+}
+
+/// Columns `col..col + NB * LANES` of the product, `R` rows at a time (then one at a time).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn col_panel<V: Vector, const R: usize, const NB: usize>(
+    a: Rows,
+    rows: usize,
+    k: usize,
+    w: &[f32],
+    cols: usize,
+    col: usize,
+    out: &mut [f32],
+    out_stride: usize,
+) {
+    let (a_ptr, w_ptr, out_ptr) = (a.data.as_ptr(), w[col..].as_ptr(), out.as_mut_ptr());
+    let mut r = 0;
+    // SAFETY: the bounds were checked by `matmul`'s callers' lengths (debug-asserted above);
+    // every access is inside rows `< rows`, columns `< k` of `a`, `< cols` of `w` and `out`.
+    unsafe {
+        while r + R <= rows {
+            tile::<V, R, NB>(
+                a_ptr.add(r * a.stride),
+                a.stride,
+                k,
+                w_ptr,
+                cols,
+                out_ptr.add(r * out_stride + col),
+                out_stride,
+            );
+            r += R;
+        }
+        while r < rows {
+            tile::<V, 1, NB>(
+                a_ptr.add(r * a.stride),
+                a.stride,
+                k,
+                w_ptr,
+                cols,
+                out_ptr.add(r * out_stride + col),
+                out_stride,
+            );
+            r += 1;
+        }
+    }
+}
+
+/// One `R x (NB * LANES)` output tile: `R * NB` accumulators in registers.
+///
+/// # Safety
+/// `a` has `R` rows of `k` floats `lda` apart, `w` `k` rows of `NB * LANES` floats `ldw`
+/// apart, `out` `R` rows of `NB * LANES` writable floats `ldo` apart.
+#[inline(always)]
+unsafe fn tile<V: Vector, const R: usize, const NB: usize>(
+    a: *const f32,
+    lda: usize,
+    k: usize,
+    w: *const f32,
+    ldw: usize,
+    out: *mut f32,
+    ldo: usize,
+) {
+    let mut acc = [[V::zero(); NB]; R];
+    for kk in 0..k {
+        // SAFETY: within the bounds the caller guarantees.
+        unsafe {
+            let wk = w.add(kk * ldw);
+            let wv: [V; NB] = std::array::from_fn(|j| V::load(wk.add(j * LANES)));
+            for (r, acc) in acc.iter_mut().enumerate() {
+                let x = V::splat(*a.add(r * lda + kk));
+                for (acc, &wv) in acc.iter_mut().zip(&wv) {
+                    *acc = x.mul_add(wv, *acc);
+                }
+            }
+        }
+    }
+    for (r, acc) in acc.iter().enumerate() {
+        for (j, acc) in acc.iter().enumerate() {
+            // SAFETY: within the bounds the caller guarantees.
+            unsafe { acc.store(out.add(r * ldo + j * LANES)) };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn reference(a: &[f32], rows: usize, k: usize, w: &[f32], cols: usize) -> Vec<f32> {
+        let mut out = vec![0.0; rows * cols];
+        for r in 0..rows {
+            for c in 0..cols {
+                out[r * cols + c] = (0..k).map(|i| a[r * k + i] * w[i * cols + c]).sum();
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn matmul_matches_the_definition_for_every_tile_shape() {
+        let value = |i: usize| ((i * 7919 % 101) as f32 - 50.0) / 25.0;
+        for cols in [16, 32, 48, 64, 80, 128] {
+            for (rows, k) in [(1, 1), (5, 3), (13, 64), (25, 17)] {
+                let a: Vec<f32> = (0..rows * k).map(value).collect();
+                let w: Vec<f32> = (0..k * cols).map(|i| value(i + 3)).collect();
+                let want = reference(&a, rows, k, &w, cols);
+                for isa in [Isa::detect(), Isa::Portable] {
+                    let mut out = vec![f32::NAN; rows * cols];
+                    let a = Rows {
+                        data: &a,
+                        stride: k,
+                    };
+                    matmul_with(isa, a, rows, k, &w, cols, &mut out, cols);
+                    for (x, y) in out.iter().zip(&want) {
+                        assert!((x - y).abs() < 1e-4 * (1.0 + y.abs()), "{isa:?} {x} vs {y}");
+                    }
+                }
+            }
+        }
+    }
+}
