@@ -1,5 +1,5 @@
 //! Tests of the Burn network: shapes and masking, batching and caching, batch-norm folding,
-//! checkpoints, and learning tic-tac-toe from exact labels.
+//! checkpoints, the fast path on every shipped model, and learning tic-tac-toe from exact labels.
 //!
 //! Run with `cargo test --release -p rzero --test network`.
 
@@ -7,3 +7,4 @@ mod checkpoint;
 mod common;
 mod learning;
 mod shapes;
+mod shipped;

@@ -62,8 +62,12 @@ pub trait Vector: Copy {
 pub struct Lanes([f32; LANES]);
 
 impl Lanes {
-    fn map2(self, b: Lanes, f: impl Fn(f32, f32) -> f32) -> Lanes {
-        Lanes(std::array::from_fn(|i| f(self.0[i], b.0[i])))
+    #[inline(always)]
+    fn map2(mut self, b: Lanes, f: impl Fn(f32, f32) -> f32) -> Lanes {
+        for (x, y) in self.0.iter_mut().zip(b.0) {
+            *x = f(*x, y);
+        }
+        self
     }
 }
 
@@ -89,7 +93,7 @@ impl Vector for Lanes {
     #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         // Not `f32::mul_add`: without hardware FMA that is a slow library call.
-        Lanes(std::array::from_fn(|i| self.0[i] * b.0[i] + c.0[i]))
+        self.map2(b, |x, y| x * y).add(c)
     }
     #[inline(always)]
     fn add(self, b: Self) -> Self {
@@ -101,7 +105,7 @@ impl Vector for Lanes {
     }
     #[inline(always)]
     fn relu(self) -> Self {
-        Lanes(self.0.map(|x| x.max(0.0)))
+        self.map2(self, |x, _| x.max(0.0))
     }
 }
 
@@ -293,7 +297,10 @@ unsafe fn tile<V: Vector, const R: usize, const NB: usize>(
         // SAFETY: within the bounds the caller guarantees.
         unsafe {
             let wk = w.add(kk * ldw);
-            let wv: [V; NB] = std::array::from_fn(|j| V::load(wk.add(j * LANES)));
+            let mut wv = [V::zero(); NB];
+            for (j, wv) in wv.iter_mut().enumerate() {
+                *wv = V::load(wk.add(j * LANES));
+            }
             for (r, acc) in acc.iter_mut().enumerate() {
                 let x = V::splat(*a.add(r * lda + kk));
                 for (acc, &wv) in acc.iter_mut().zip(&wv) {

@@ -192,10 +192,11 @@ impl Conv3x3 {
             // SAFETY: `m` holds 16 x BLOCK_TILES rows of `cout_p` floats and `q + LANES <=
             // cout_p`; an on-board output cell's row lies inside `out`, `cout_p` floats long.
             unsafe {
-                let mt: [V; 16] = std::array::from_fn(|xi| {
-                    V::load(m.as_ptr().add((xi * BLOCK_TILES + b) * cout_p + q))
-                });
-                let y = output_transform(mt);
+                let mut mt = [V::zero(); 16];
+                for (xi, mt) in mt.iter_mut().enumerate() {
+                    *mt = V::load(m.as_ptr().add((xi * BLOCK_TILES + b) * cout_p + q));
+                }
+                let y = output_transform(&mt);
                 let bias = V::load(self.bias.as_ptr().add(q));
                 for (&cell, y) in outputs.iter().zip(y) {
                     if cell == OFF {
@@ -228,11 +229,14 @@ fn input_tile<V: Vector>(
         // SAFETY: an on-board window cell's row lies inside `x`; `v` holds 16 x BLOCK_TILES rows
         // of `cin_p` floats and `q + LANES <= cin_p`.
         unsafe {
-            let d: [V; 16] = std::array::from_fn(|i| match window[i] {
-                OFF => V::zero(),
-                cell => V::load(x.as_ptr().add((base + cell as usize) * cin_p + q)),
-            });
-            for (xi, t) in input_transform(d).into_iter().enumerate() {
+            let mut d = [V::zero(); 16];
+            for (d, &cell) in d.iter_mut().zip(window) {
+                if cell != OFF {
+                    *d = V::load(x.as_ptr().add((base + cell as usize) * cin_p + q));
+                }
+            }
+            let t = input_transform(&d);
+            for (xi, t) in t.iter().enumerate() {
                 t.store(v.as_mut_ptr().add((xi * BLOCK_TILES + b) * cin_p + q));
             }
         }
@@ -251,20 +255,41 @@ fn at<V: Vector>([a0, a1, a2, a3]: [V; 4]) -> [V; 2] {
     [a0.add(a1).add(a2), a1.sub(a2).sub(a3)]
 }
 
-/// `Bᵀ d B` of a row-major 4x4 `d`.
+/// `Bᵀ d B` of a row-major 4x4 `d`. (Loops, not closures: a closure would be compiled
+/// without the caller's vector instructions.)
 #[inline(always)]
-fn input_transform<V: Vector>(d: [V; 16]) -> [V; 16] {
-    let cols: [[V; 4]; 4] = std::array::from_fn(|j| bt([d[j], d[4 + j], d[8 + j], d[12 + j]]));
-    let rows: [[V; 4]; 4] =
-        std::array::from_fn(|i| bt([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]));
-    std::array::from_fn(|k| rows[k / 4][k % 4])
+fn input_transform<V: Vector>(d: &[V; 16]) -> [V; 16] {
+    let mut t = [V::zero(); 16];
+    for j in 0..4 {
+        let col = bt([d[j], d[4 + j], d[8 + j], d[12 + j]]);
+        for i in 0..4 {
+            t[i * 4 + j] = col[i];
+        }
+    }
+    let mut v = [V::zero(); 16];
+    for i in 0..4 {
+        let row = bt([t[i * 4], t[i * 4 + 1], t[i * 4 + 2], t[i * 4 + 3]]);
+        for j in 0..4 {
+            v[i * 4 + j] = row[j];
+        }
+    }
+    v
 }
 
 /// `Aᵀ m A` of a row-major 4x4 `m`, as a row-major 2x2.
 #[inline(always)]
-fn output_transform<V: Vector>(m: [V; 16]) -> [V; 4] {
-    let cols: [[V; 2]; 4] = std::array::from_fn(|j| at([m[j], m[4 + j], m[8 + j], m[12 + j]]));
-    let rows: [[V; 2]; 2] =
-        std::array::from_fn(|i| at([cols[0][i], cols[1][i], cols[2][i], cols[3][i]]));
-    std::array::from_fn(|k| rows[k / 2][k % 2])
+fn output_transform<V: Vector>(m: &[V; 16]) -> [V; 4] {
+    let mut s = [V::zero(); 8];
+    for j in 0..4 {
+        let col = at([m[j], m[4 + j], m[8 + j], m[12 + j]]);
+        s[j] = col[0];
+        s[4 + j] = col[1];
+    }
+    let mut y = [V::zero(); 4];
+    for i in 0..2 {
+        let row = at([s[i * 4], s[i * 4 + 1], s[i * 4 + 2], s[i * 4 + 3]]);
+        y[i * 2] = row[0];
+        y[i * 2 + 1] = row[1];
+    }
+    y
 }
