@@ -8,6 +8,7 @@ Each round runs, per net, rzero's network bench (`cargo bench -p rzero-engine --
 --csv --only NET`: best of 5 one-second trials per figure) and then ort_c4_reference.py at one and
 two threads (best of 5 one-second trials), back to back. The table keeps each figure's best over
 the rounds, which discounts the moments other processes took the CPU, and shows rzero / ORT.
+With BENCH=PATH in the environment, the already built bench binary PATH runs instead of cargo.
 """
 import os, subprocess, sys
 from collections import defaultdict
@@ -31,7 +32,8 @@ def main():
     best = defaultdict(float)
     for r in range(rounds):
         for net in nets:
-            bench = ["cargo", "bench", "-q", "-p", "rzero-engine", "--bench", "network", "--", "--csv", "--only", net]
+            cargo = ["cargo", "bench", "-q", "-p", "rzero-engine", "--bench", "network", "--"]
+            bench = ([os.environ["BENCH"]] if "BENCH" in os.environ else cargo) + ["--csv", "--only", net]
             runs = [bench] + [[sys.executable, os.path.join(HERE, "ort_c4_reference.py"), str(t), net] for t in (1, 2)]
             for cmd in runs:
                 for who, tag, batch, rate in lines(cmd):

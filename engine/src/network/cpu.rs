@@ -94,7 +94,7 @@ impl Packed {
 }
 
 /// The network packed for the CPU kernels.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct CpuNet {
     isa: Isa,
     config: NetConfig,
@@ -112,6 +112,12 @@ pub struct CpuNet {
     value_fc: Packed,
     value_out: Vec<f32>,
     value_out_bias: f32,
+}
+
+impl std::fmt::Debug for CpuNet {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "CpuNet({:?}, {})", self.isa, self.config.describe_tower())
+    }
 }
 
 /// One thread's buffers, grown on demand and kept across calls.
