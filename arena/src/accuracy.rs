@@ -9,12 +9,11 @@ use std::path::Path;
 
 use rayon::prelude::*;
 use rzero_engine::Action;
-use rzero_engine::minimax::Minimax;
+use rzero_engine::minimax::{Minimax, reachable};
+use rzero_engine::report::progress;
 use rzero_games::connect4::pons::{PonsSet, SETS};
 use rzero_games::connect4::{Connect4, Solver};
 use rzero_games::tictactoe::TicTacToe;
-use rzero_selfplay::evaluate::reachable;
-use rzero_selfplay::progress;
 
 use crate::games::ArenaGame;
 use crate::players::{Turn, build};

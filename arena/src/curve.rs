@@ -9,13 +9,13 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 use rzero_engine::atomic;
-use rzero_selfplay::metrics::IterationMetrics;
-use rzero_selfplay::plot::line_chart;
-use rzero_selfplay::progress;
-use rzero_selfplay::rundir::RunDir;
+use rzero_engine::report::plot::line_chart;
+use rzero_engine::report::progress;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
+use rzero_engine::run::metrics::IterationMetrics;
 
 use crate::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
-use crate::checkpoints::{self, Checkpoint, every_nth};
 use crate::games::ArenaGame;
 use crate::spec::{PlayerSpec, SpecError};
 
@@ -65,8 +65,9 @@ pub struct CurveReport {
 /// Measures the curve and writes its CSV and charts; errors are one line.
 pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, String> {
     let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
-    let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
-    let metrics = checkpoints::metrics_of(&run, &checkpoints)?;
+    let listed = checkpoints::list(&run.checkpoints_dir()).map_err(|e| e.to_string())?;
+    let checkpoints = every_nth(listed, options.every);
+    let metrics = checkpoints::metrics_of(&run, &checkpoints).map_err(|e| e.to_string())?;
     let points = match checkpoints[0].meta.game.as_str() {
         "tictactoe" => measure(&checkpoints, &metrics, &[tictactoe_set()?], options)?,
         "connect4" => {

@@ -9,11 +9,11 @@
 
 use std::path::PathBuf;
 
-use rzero_selfplay::metrics::IterationMetrics;
-use rzero_selfplay::plot::plot_records;
-use rzero_selfplay::rundir::RunDir;
+use rzero_engine::report::plot::plot_records;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
+use rzero_engine::run::metrics::IterationMetrics;
 
-use crate::checkpoints::{self, Checkpoint, every_nth};
 use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
 use crate::ratings::{rate, ratings_table};
@@ -56,7 +56,8 @@ pub struct LadderReport {
 /// Runs the ladder; errors are one line.
 pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
     let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
-    let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
+    let listed = checkpoints::list(&run.checkpoints_dir()).map_err(|e| e.to_string())?;
+    let checkpoints = every_nth(listed, options.every);
     let first = &checkpoints[0].meta;
     let game = GameChoice::from_config(&first.game, &first.game_config)?;
     let mut texts: Vec<String> = checkpoints
@@ -118,7 +119,8 @@ fn plot(
     report: &MatchReport,
 ) -> Result<Vec<PathBuf>, String> {
     let ratings = rate(&report.records, None)?;
-    let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)?
+    let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)
+        .map_err(|e| e.to_string())?
         .into_iter()
         .zip(players)
         .filter_map(|(mut m, p)| {

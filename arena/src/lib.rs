@@ -15,8 +15,7 @@
 //!
 //! Matches and play ([`cli`] holds what the two binaries share):
 //! - [`schedule`], [`openings`], [`runner`], [`matches`]: who plays whom, random openings, one
-//!   game, a whole match; [`ladder`]: rating every checkpoint of a self-play run
-//!   ([`checkpoints`] lists them);
+//!   game, a whole match; [`ladder`]: rating every checkpoint of a self-play run;
 //! - [`session`]: a person against the engine in the terminal;
 //! - [`accuracy`]: the share of optimal moves on solved positions; [`curve`]: that share for a
 //!   run's checkpoints against training core-hours; [`review`]: the mistakes in played games,
@@ -29,7 +28,6 @@ mod mle;
 mod normal;
 
 pub mod accuracy;
-pub mod checkpoints;
 pub mod cli;
 pub mod curve;
 pub mod elo;

@@ -144,12 +144,12 @@ fn ladder_rates_checkpoints_and_charts_them() {
     let iterations = [0, 5, 10, 15];
     let run = fake_run(&TicTacToe::default(), dir.path(), &iterations);
     for it in iterations {
-        let metrics = rzero_selfplay::metrics::IterationMetrics {
+        let metrics = rzero_engine::run::metrics::IterationMetrics {
             iteration: it,
             core_hours: 0.1 * (it + 1) as f64,
             ..Default::default()
         };
-        rzero_selfplay::metrics::append(&run.join("metrics.jsonl"), &metrics).unwrap();
+        rzero_engine::run::metrics::append(&run.join("metrics.jsonl"), &metrics).unwrap();
     }
     let run_arg = run.to_str().unwrap();
     // Every second checkpoint and the latest: iterations 0, 10 and 15, in two neighbour

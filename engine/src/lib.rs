@@ -7,13 +7,18 @@
 //! - [`search`]: Monte Carlo tree search (UCT, PUCT, Gumbel) over any game;
 //! - [`evaluators`]: network-free evaluators (uniform priors, random rollouts);
 //! - [`minimax`]: the exact solver of small games;
+//! - [`oracle`]: what a game knows exactly: solved benchmark positions and a perfect judge;
 //! - [`opening`]: random opening lines for matches and self-play;
 //! - [`bot`]: one interface for everything that picks moves;
+//! - [`contest`]: games between players, one at a time or in colour-swapped pairs, and their score;
 //! - [`td`]: the tabular TD(0) learner, a baseline for small games;
+//! - [`run`]: the run directory a training run writes: state, metrics, checkpoints;
+//! - [`report`] (feature `report`): charts of a run's metrics and terminal progress bars;
 //! - [`zobrist`]: compile-time Zobrist keys for position hashes.
 
 pub mod atomic;
 pub mod bot;
+pub mod contest;
 pub mod evaluator;
 pub mod evaluators;
 pub mod game;
@@ -21,6 +26,10 @@ pub mod minimax;
 #[cfg(feature = "network")]
 pub mod network;
 pub mod opening;
+pub mod oracle;
+#[cfg(feature = "report")]
+pub mod report;
+pub mod run;
 pub mod search;
 pub mod symmetry;
 pub mod td;

@@ -2,7 +2,7 @@
 //! [`Game::hash`]. It visits the whole game tree once (no pruning), so after solving the
 //! initial position it knows the value of every reachable position: tic-tac-toe's 5,478.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::marker::PhantomData;
 
 use crate::game::{Action, Game};
@@ -134,6 +134,28 @@ impl<G: Game> Minimax<G> {
         self.table.insert(key, value);
         Ok(value)
     }
+}
+
+/// Every non-terminal position reachable from `game`, each once.
+pub fn reachable<G: Game>(game: &G) -> Vec<G> {
+    let mut seen = HashSet::new();
+    let mut stack = vec![game.clone()];
+    let mut out = Vec::new();
+    let mut buf = Vec::new();
+    while let Some(position) = stack.pop() {
+        let key = (position.hash(), position.ply());
+        if position.status().is_over() || !seen.insert(key) {
+            continue;
+        }
+        position.legal_actions(&mut buf);
+        for &action in &buf {
+            let mut child = position.clone();
+            child.play(action);
+            stack.push(child);
+        }
+        out.push(position);
+    }
+    out
 }
 
 #[cfg(test)]

@@ -16,6 +16,9 @@ use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::bot::{Bot, BotError, Decision};
+
+/// The file a TD run directory keeps its table in.
+pub const TABLE_FILE: &str = "td0.json";
 use crate::game::{Action, Game, Player, Status};
 
 /// Marks a file as a TD(0) table (checked on load).

@@ -6,6 +6,8 @@
 use std::fmt;
 
 use rand::Rng;
+use rzero_engine::minimax::{Minimax, reachable};
+use rzero_engine::oracle::{EvalSample, Judge, Oracle, OracleError, unknown_set};
 use rzero_engine::{Action, Game, NotationError, Player, Shape, Status, Symmetry};
 use serde::{Deserialize, Serialize};
 
@@ -218,5 +220,26 @@ impl fmt::Display for TicTacToe {
             writeln!(f)?;
         }
         writeln!(f, "   a b c")
+    }
+}
+
+/// Tic-tac-toe is solved outright: its one set, `all`, is every reachable non-terminal position
+/// (4,520), judged by minimax.
+impl Oracle for TicTacToe {
+    const SETS: &'static [&'static str] = &["all"];
+    const EVAL_SAMPLE: Option<EvalSample> = Some(EvalSample {
+        set: "all",
+        positions: usize::MAX,
+    });
+
+    fn set_positions(name: &str) -> Result<Vec<TicTacToe>, OracleError> {
+        match name {
+            "all" => Ok(reachable(&TicTacToe::default())),
+            _ => Err(unknown_set::<TicTacToe>(name)),
+        }
+    }
+
+    fn judge() -> Option<Box<dyn Judge<TicTacToe>>> {
+        Some(Box::new(Minimax::<TicTacToe>::new()))
     }
 }

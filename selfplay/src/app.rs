@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use rzero_engine::Game;
+use rzero_engine::oracle::Oracle;
+use rzero_engine::report::plot;
+use rzero_engine::run::RunDir;
 use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
@@ -10,9 +12,8 @@ use rzero_games::tictactoe::TicTacToe;
 use crate::config::{self, ConfigError, GameKind, Overrides};
 use crate::driver::{self, Budget, Session};
 use crate::error::Error;
-use crate::plot;
 use crate::progress::Progress;
-use crate::rundir::{RunDir, RunState};
+use crate::rundir;
 use crate::td0::{self, TdRun};
 use crate::training_loop::Trainer;
 
@@ -54,18 +55,18 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
             overrides,
         } => {
             let config = config::resolve(config_file.as_deref(), &overrides)?;
-            let run = RunDir::create(&out, &config)?;
+            let run = rundir::create(&out, &config)?;
             eprintln!(
                 "selfplay: created run {} ({}, config hash {})",
                 out.display(),
                 config.game.name,
                 config.hash_hex()
             );
-            let state = RunState::new(&config);
+            let state = rundir::initial_state(&config);
             train(Session { run, config, state }, progress)
         }
         Command::Resume { dir, overrides } => {
-            let resumed = RunDir::resume(&dir, &overrides)?;
+            let resumed = rundir::resume(&dir, &overrides)?;
             for path in &resumed.cleaned {
                 eprintln!("selfplay: removed stale temporary file {}", path.display());
             }
@@ -99,7 +100,7 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
                     last.states,
                     100.0 * last.optimal_share,
                     last.losses,
-                    task.out.join(td0::TABLE_FILE).display()
+                    task.out.join(rzero_engine::td::TABLE_FILE).display()
                 );
             } else {
                 eprintln!(
@@ -132,7 +133,7 @@ fn train(session: Session, progress: bool) -> Result<(), Error> {
     }
 }
 
-fn train_game<G: Game>(game: &G, mut session: Session, visible: bool) -> Result<(), Error> {
+fn train_game<G: Oracle>(game: &G, mut session: Session, visible: bool) -> Result<(), Error> {
     let checkpoint = session.run.state_checkpoint(&session.state)?;
     let mut trainer = Trainer::new(game, &session.config, checkpoint.as_deref())?;
     let run = &session.config.run;

@@ -11,14 +11,14 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use rand::rngs::SmallRng;
+use rzero_engine::oracle::Oracle;
+use rzero_engine::run::{RunDir, RunState, checkpoint_name, metrics};
 use rzero_engine::{Game, Symmetry};
 
 use crate::Config;
 use crate::error::Error;
-use crate::metrics;
 use crate::progress::Progress;
 use crate::replay::{ChunkSpec, ReplayWindow, Sample, read_header, write_chunk};
-use crate::rundir::{RunDir, RunState, checkpoint_name};
 use crate::seed::{self, Stream};
 use crate::training_loop::{IterationReport, TrainError, Trainer};
 
@@ -72,7 +72,7 @@ pub trait Step<G: Game> {
     fn save_checkpoint(&self, dir: &Path) -> Result<(), TrainError>;
 }
 
-impl<G: Game> Step<G> for Trainer<G> {
+impl<G: Oracle> Step<G> for Trainer<G> {
     fn run_iteration(
         &mut self,
         ctx: &mut IterationContext<'_, G>,
@@ -294,7 +294,7 @@ fn checkpoint<G: Game, S: Step<G>>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rundir::RECENT_ITERATIONS;
+    use rzero_engine::run::RECENT_ITERATIONS;
 
     /// A state after the iterations of `seconds`, the budget's view of a run.
     fn after(seconds: &[f64]) -> RunState {
@@ -304,7 +304,7 @@ mod tests {
     /// [`after`] for a run that keeps `keep` iteration times.
     fn after_keeping(seconds: &[f64], keep: usize) -> RunState {
         let config = Config::preset(crate::config::GameKind::TicTacToe, None).unwrap();
-        let mut state = RunState::new(&config);
+        let mut state = crate::rundir::initial_state(&config);
         for &s in seconds {
             state.iteration += 1;
             state.add_iteration_time(s, 2.0, keep);

@@ -1,10 +1,11 @@
 //! The error of a `selfplay` command: one of the modules' errors, each a single line.
 
+use rzero_engine::report::plot::PlotError;
+use rzero_engine::run::RunDirError;
+use rzero_engine::run::metrics::MetricsError;
+
 use crate::config::ConfigError;
-use crate::metrics::MetricsError;
-use crate::plot::PlotError;
 use crate::replay::ReplayError;
-use crate::rundir::RunDirError;
 use crate::training_loop::TrainError;
 
 /// Anything that stops a command.

@@ -1,11 +1,9 @@
 //! rzero-selfplay: everything around the AlphaZero training loop of the `selfplay` program.
 //!
 //! - [`config`]: the TOML configuration, per-game presets, flag overrides and a stable hash;
-//! - [`rundir`]: the run directory (config, state, checkpoints, replay, metrics, plots);
+//! - [`rundir`]: creating and resuming a run directory (its layout is [`rzero_engine::run`]);
 //! - [`replay`]: training samples, compact per-iteration chunks and the replay window;
-//! - [`metrics`]: one record per iteration, as JSON lines and CSV;
-//! - [`plot`]: PNG charts of a run's metrics;
-//! - [`progress`]: the terminal progress display;
+//! - [`progress`]: the terminal progress display of a run;
 //! - [`seed`]: reproducible random streams;
 //! - [`driver`]: the iteration loop's bookkeeping (budget, state, checkpoints, metrics);
 //! - [`training_loop`]: the self-play and training step itself, built on [`play_games`]
@@ -22,9 +20,7 @@ pub mod evaluate;
 pub mod fork;
 mod hash;
 pub mod learn;
-pub mod metrics;
 pub mod play_games;
-pub mod plot;
 pub mod progress;
 pub mod replay;
 pub mod rundir;

@@ -1,14 +1,14 @@
 //! The terminal display of a run: one bar for the run (iteration, losses, ETA) and one for the
 //! current iteration's games (games/target, positions per second).
-//!
-//! indicatif draws only when stderr is a terminal, so logs and tests stay clean.
+//! (The bars' style is the engine's, [`rzero_engine::report::progress`].)
 
 use std::time::{Duration, Instant};
 
-use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use rzero_engine::report::progress::{style, target};
+use rzero_engine::run::metrics::IterationMetrics;
 
 use crate::driver::Budget;
-use crate::metrics::IterationMetrics;
 
 /// The progress bars of a run.
 pub struct Progress {
@@ -22,12 +22,7 @@ pub struct Progress {
 impl Progress {
     /// Bars on stderr (drawn only on a terminal), or hidden ones.
     pub fn new(budget: Budget, visible: bool) -> Progress {
-        let target = if visible {
-            ProgressDrawTarget::stderr()
-        } else {
-            ProgressDrawTarget::hidden()
-        };
-        let multi = MultiProgress::with_draw_target(target);
+        let multi = MultiProgress::with_draw_target(target(visible));
         let run = multi.add(ProgressBar::new(0));
         run.set_style(run_style(&budget));
         match (budget.iterations, budget.seconds) {
@@ -109,25 +104,6 @@ impl Progress {
             }
         }
     }
-}
-
-/// A single bar of `len` steps on stderr (hidden unless `visible`), drawn with `template` (an
-/// indicatif template with `{bar}`, `{pos}`, `{len}`, `{eta}`, `{msg}`...).
-pub fn bar(len: u64, visible: bool, template: &str) -> ProgressBar {
-    let target = if visible {
-        ProgressDrawTarget::stderr()
-    } else {
-        ProgressDrawTarget::hidden()
-    };
-    let bar = ProgressBar::with_draw_target(Some(len), target);
-    bar.set_style(style(template));
-    bar
-}
-
-fn style(template: &str) -> ProgressStyle {
-    ProgressStyle::with_template(template)
-        .expect("progress templates are valid")
-        .progress_chars("=> ")
 }
 
 fn run_style(budget: &Budget) -> ProgressStyle {

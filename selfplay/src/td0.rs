@@ -10,17 +10,14 @@
 use std::path::{Path, PathBuf};
 
 use rzero_engine::bot::{Bot, MinimaxBot};
-use rzero_engine::minimax::Minimax;
-use rzero_engine::td::{TdBot, TdConfig, TdLearner, ValueTable};
+use rzero_engine::minimax::{Minimax, reachable};
+use rzero_engine::report::progress;
+use rzero_engine::td::{TABLE_FILE, TdBot, TdConfig, TdLearner, ValueTable};
 use rzero_engine::{Game, Player, Status};
 use rzero_games::tictactoe::TicTacToe;
 
 use crate::error::Error;
-use crate::evaluate::reachable;
-use crate::progress;
 
-/// The table's file name in the run directory.
-pub const TABLE_FILE: &str = "td0.json";
 /// The measurements' file name in the run directory.
 pub const CSV_FILE: &str = "td0.csv";
 /// Games against the perfect player per measurement.

@@ -18,6 +18,8 @@ use rzero_engine::network::{
     EvalOptions, InferenceNet, NetConfig, NetEvaluator, NetSize, OptimizerKind, SymmetryUse,
     TrainConfig,
 };
+use rzero_engine::oracle::Oracle;
+use rzero_engine::run::metrics::IterationMetrics;
 use rzero_engine::search::SearchError;
 use rzero_engine::{Game, Player, Status};
 
@@ -25,7 +27,6 @@ use crate::config::{Config, Optimizer};
 use crate::driver::IterationContext;
 use crate::evaluate::{match_score, net_bot, optimal_share};
 use crate::learn::{Diagnostics, MeanLosses, diagnose, draw_batch, train_steps};
-use crate::metrics::IterationMetrics;
 use crate::play_games::{PlaySettings, Played, play_games};
 use crate::seed::Stream;
 
@@ -113,7 +114,7 @@ fn train_config(config: &Config, lr: f64) -> TrainConfig {
     }
 }
 
-impl<G: Game> Trainer<G> {
+impl<G: Oracle> Trainer<G> {
     /// A trainer for `game` under `config`, starting from the network in `checkpoint` (the
     /// run's latest), or from a fresh network when there is none.
     pub fn new(
@@ -213,7 +214,7 @@ impl<G: Game> Trainer<G> {
             let old = InferenceNet::from_net(&old, net.device());
             let (mut new_bot, mut old_bot) = (bot(net.clone())?, bot(old)?);
             let score = match_score(ctx.game, &mut new_bot, &mut old_bot, games, &mut rng)
-                .map_err(|e| TrainError::Network(e.to_string()))?;
+                .map_err(TrainError::Network)?;
             metrics.score_vs_previous = Some(score);
         }
         if eval.uct_simulations > 0 {
@@ -221,7 +222,7 @@ impl<G: Game> Trainer<G> {
                 rzero_engine::bot::MctsBot::uct(eval.uct_simulations as u32, rng.random())?;
             let mut new_bot = bot(net.clone())?;
             let score = match_score(ctx.game, &mut new_bot, &mut uct, games, &mut rng)
-                .map_err(|e| TrainError::Network(e.to_string()))?;
+                .map_err(TrainError::Network)?;
             metrics.score_vs_uct = Some(score);
         }
         if eval.solver_positions {

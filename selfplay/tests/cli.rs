@@ -82,7 +82,7 @@ fn a_run_is_created_once_then_resumed() {
     fails_with(&["plot", path(dir.path())], "not a run directory");
     let empty = dir.path().join("empty");
     let config = rzero_selfplay::Config::preset(rzero_selfplay::GameKind::TicTacToe, None).unwrap();
-    rzero_selfplay::rundir::RunDir::create(&empty, &config).unwrap();
+    rzero_selfplay::rundir::create(&empty, &config).unwrap();
     fails_with(&["plot", path(&empty)], "no metrics recorded yet");
 }
 

@@ -8,11 +8,11 @@ use std::path::Path;
 
 use rand::Rng;
 use rzero_engine::Game;
+use rzero_engine::run::metrics::{self, IterationMetrics};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::driver::{self, Budget, IterationContext, Session, Step};
-use rzero_selfplay::metrics::{self, IterationMetrics};
 use rzero_selfplay::progress::Progress;
-use rzero_selfplay::rundir::{RunDir, RunState};
+use rzero_selfplay::rundir;
 use rzero_selfplay::seed::Stream;
 use rzero_selfplay::training_loop::{IterationReport, TrainError};
 use rzero_selfplay::{Config, GameKind, Overrides};
@@ -87,7 +87,7 @@ fn resume(dir: &Path, iterations: u64) -> Session {
         iterations: Some(iterations),
         ..Overrides::default()
     };
-    let r = RunDir::resume(dir, &flags).unwrap();
+    let r = rundir::resume(dir, &flags).unwrap();
     Session {
         run: r.run,
         config: r.config,
@@ -97,8 +97,8 @@ fn resume(dir: &Path, iterations: u64) -> Session {
 
 fn start(dir: &Path, iterations: u64) -> Session {
     let config = config(iterations);
-    let run = RunDir::create(dir, &config).unwrap();
-    let state = RunState::new(&config);
+    let run = rundir::create(dir, &config).unwrap();
+    let state = rundir::initial_state(&config);
     Session { run, config, state }
 }
 

@@ -5,8 +5,8 @@ mod common;
 use std::fs;
 use std::io::Write;
 
-use rzero_selfplay::metrics::{self, COLUMNS, IterationMetrics};
-use rzero_selfplay::plot;
+use rzero_engine::report::plot;
+use rzero_engine::run::metrics::{self, COLUMNS, IterationMetrics};
 
 fn record(iteration: u64) -> IterationMetrics {
     let i = iteration as f64;

@@ -4,7 +4,8 @@ mod common;
 
 use std::fs;
 
-use rzero_selfplay::rundir::{RunDir, RunState};
+use rzero_engine::run::RunDir;
+use rzero_selfplay::rundir;
 use rzero_selfplay::{Config, GameKind, Overrides};
 
 fn ttt() -> Config {
@@ -15,48 +16,48 @@ fn ttt() -> Config {
 fn creates_into_a_missing_or_empty_directory() {
     let dir = common::tempdir();
     let fresh = dir.path().join("a/b");
-    let run = RunDir::create(&fresh, &ttt()).unwrap();
+    let run = rundir::create(&fresh, &ttt()).unwrap();
     assert!(run.config_path().is_file() && run.state_path().is_file());
     assert!(run.checkpoints_dir().is_dir() && run.replay_dir().is_dir());
     assert_eq!(run.read_config().unwrap(), ttt());
-    assert_eq!(run.read_state().unwrap(), RunState::new(&ttt()));
+    assert_eq!(run.read_state().unwrap(), rundir::initial_state(&ttt()));
     let empty = dir.path().join("empty");
     fs::create_dir(&empty).unwrap();
-    RunDir::create(&empty, &ttt()).unwrap();
+    rundir::create(&empty, &ttt()).unwrap();
 }
 
 #[test]
 fn refuses_a_non_empty_directory_and_a_second_creation() {
     let dir = common::tempdir();
     common::write_file(dir.path(), "notes.txt", "mine");
-    let err = RunDir::create(dir.path(), &ttt()).unwrap_err().to_string();
+    let err = rundir::create(dir.path(), &ttt()).unwrap_err().to_string();
     assert!(err.contains("not empty"), "{err}");
     assert!(
         fs::read_dir(dir.path()).unwrap().count() == 1,
         "nothing was written"
     );
     let run_dir = dir.path().join("run");
-    RunDir::create(&run_dir, &ttt()).unwrap();
-    let err = RunDir::create(&run_dir, &ttt()).unwrap_err().to_string();
+    rundir::create(&run_dir, &ttt()).unwrap();
+    let err = rundir::create(&run_dir, &ttt()).unwrap_err().to_string();
     assert!(err.contains("--resume"), "{err}");
 }
 
 #[test]
 fn resume_refuses_what_is_not_a_run() {
     let dir = common::tempdir();
-    let err = RunDir::resume(dir.path(), &Overrides::default())
+    let err = rundir::resume(dir.path(), &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("not a run directory"), "{err}");
     let missing = dir.path().join("missing");
-    assert!(RunDir::resume(&missing, &Overrides::default()).is_err());
+    assert!(rundir::resume(&missing, &Overrides::default()).is_err());
 }
 
 #[test]
 fn resume_refuses_another_game_size_or_seed() {
     let dir = common::tempdir();
     let go = Config::preset(GameKind::Go, Some(7)).unwrap();
-    RunDir::create(dir.path(), &go).unwrap();
+    rundir::create(dir.path(), &go).unwrap();
     let refused = [
         Overrides {
             game: Some(GameKind::Connect4),
@@ -72,7 +73,7 @@ fn resume_refuses_another_game_size_or_seed() {
         },
     ];
     for flags in refused {
-        let err = RunDir::resume(dir.path(), &flags).unwrap_err().to_string();
+        let err = rundir::resume(dir.path(), &flags).unwrap_err().to_string();
         assert!(
             err.contains("cannot change on --resume") && !err.contains('\n'),
             "{err}"
@@ -83,19 +84,19 @@ fn resume_refuses_another_game_size_or_seed() {
         size: Some(7),
         ..Overrides::default()
     };
-    RunDir::resume(dir.path(), &same).unwrap();
+    rundir::resume(dir.path(), &same).unwrap();
 }
 
 #[test]
 fn resume_applies_budget_flags_and_rewrites_the_config() {
     let dir = common::tempdir();
-    RunDir::create(dir.path(), &ttt()).unwrap();
+    rundir::create(dir.path(), &ttt()).unwrap();
     let flags = Overrides {
         iterations: Some(77),
         threads: Some(1),
         ..Overrides::default()
     };
-    let resumed = RunDir::resume(dir.path(), &flags).unwrap();
+    let resumed = rundir::resume(dir.path(), &flags).unwrap();
     assert_eq!(resumed.config.run.iterations, 77);
     let on_disk = resumed.run.read_config().unwrap();
     assert_eq!((on_disk.run.iterations, on_disk.selfplay.threads), (77, 1));
@@ -105,7 +106,7 @@ fn resume_applies_budget_flags_and_rewrites_the_config() {
 #[test]
 fn resume_cleans_stale_temporary_files_only() {
     let dir = common::tempdir();
-    let run = RunDir::create(dir.path(), &ttt()).unwrap();
+    let run = rundir::create(dir.path(), &ttt()).unwrap();
     let checkpoint = run.checkpoint_dir(3);
     fs::create_dir_all(&checkpoint).unwrap();
     let stale = [
@@ -121,7 +122,7 @@ fn resume_cleans_stale_temporary_files_only() {
     for path in stale.iter().chain(&kept) {
         fs::write(path, b"x").unwrap();
     }
-    let resumed = RunDir::resume(dir.path(), &Overrides::default()).unwrap();
+    let resumed = rundir::resume(dir.path(), &Overrides::default()).unwrap();
     let mut cleaned = resumed.cleaned.clone();
     cleaned.sort();
     let mut expected = stale.to_vec();
@@ -133,7 +134,7 @@ fn resume_cleans_stale_temporary_files_only() {
 #[test]
 fn latest_names_the_newest_complete_checkpoint() {
     let dir = common::tempdir();
-    let run = RunDir::create(dir.path(), &ttt()).unwrap();
+    let run = rundir::create(dir.path(), &ttt()).unwrap();
     assert_eq!(run.latest_checkpoint().unwrap(), None);
     assert!(run.checkpoint_dir(12).ends_with("checkpoints/iter-000012"));
     assert!(run.chunk_path(12).ends_with("replay/chunk-000012.bin"));
@@ -155,15 +156,15 @@ fn latest_names_the_newest_complete_checkpoint() {
 #[test]
 fn a_damaged_state_or_config_is_reported() {
     let dir = common::tempdir();
-    let run = RunDir::create(dir.path(), &ttt()).unwrap();
+    let run = rundir::create(dir.path(), &ttt()).unwrap();
     fs::write(run.state_path(), "{ \"format\": 1, ").unwrap();
-    let err = RunDir::resume(dir.path(), &Overrides::default())
+    let err = rundir::resume(dir.path(), &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("state.json"), "{err}");
-    run.write_state(&RunState::new(&ttt())).unwrap();
+    run.write_state(&rundir::initial_state(&ttt())).unwrap();
     fs::write(run.config_path(), "[search]\nsimulations = 0\n").unwrap();
-    let err = RunDir::resume(dir.path(), &Overrides::default())
+    let err = rundir::resume(dir.path(), &Overrides::default())
         .unwrap_err()
         .to_string();
     assert!(err.contains("config.toml"), "{err}");
@@ -172,7 +173,7 @@ fn a_damaged_state_or_config_is_reported() {
 #[test]
 fn the_state_names_the_checkpoint_a_resume_reloads() {
     let dir = common::tempdir();
-    let run = RunDir::create(dir.path(), &ttt()).unwrap();
+    let run = rundir::create(dir.path(), &ttt()).unwrap();
     let mut state = run.read_state().unwrap();
     assert_eq!(run.state_checkpoint(&state).unwrap(), None);
     fs::create_dir_all(run.checkpoint_dir(4)).unwrap();

@@ -10,8 +10,8 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use rzero_engine::network::checkpoint;
-use rzero_selfplay::metrics;
-use rzero_selfplay::rundir::RunDir;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::metrics;
 
 const ITERATIONS: u64 = 4;
 

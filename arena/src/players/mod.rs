@@ -149,7 +149,7 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
 /// The TD(0) table `path` names: the file, or the `td0.json` of a TD run directory.
 fn load_table<G: Game>(path: &Path) -> Result<ValueTable, String> {
     let file = if path.is_dir() {
-        path.join(rzero_selfplay::td0::TABLE_FILE)
+        path.join(rzero_engine::td::TABLE_FILE)
     } else {
         path.to_path_buf()
     };

@@ -10,8 +10,8 @@ use rzero_engine::evaluator::Evaluator;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};
+use rzero_engine::run::RunDir;
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
-use rzero_selfplay::rundir::RunDir;
 
 use crate::spec::{AZ_SIMS, NetSearch, simulations};
 

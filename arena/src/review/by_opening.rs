@@ -5,8 +5,8 @@
 use std::collections::HashMap;
 
 use rayon::prelude::*;
+use rzero_engine::report::progress;
 use rzero_games::connect4::Outcome;
-use rzero_selfplay::progress;
 
 use super::{Judged, mover, name, replay};
 use crate::records::{GameRecord, Side};

@@ -14,10 +14,10 @@ mod judge;
 use std::collections::{BTreeMap, HashMap};
 
 use rayon::prelude::*;
+use rzero_engine::report::progress;
 use rzero_engine::{Action, Game};
 use rzero_games::connect4::{Connect4, Outcome};
 use rzero_games::tictactoe::TicTacToe;
-use rzero_selfplay::progress;
 use statrs::statistics::{Data, Median};
 
 use crate::records::{GameRecord, Side};

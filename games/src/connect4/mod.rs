@@ -8,6 +8,7 @@ mod board;
 mod display;
 mod move_order;
 mod notation;
+mod oracle;
 pub mod pons;
 mod solver;
 mod table;

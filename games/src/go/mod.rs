@@ -21,6 +21,7 @@ mod notation;
 mod score;
 mod zobrist;
 
+use rzero_engine::oracle::Oracle;
 use rzero_engine::{Action, Game, Player, Status};
 
 use board::{BLACK, Board, EMPTY, NONE, WHITE};
@@ -212,3 +213,6 @@ impl Clone for Go {
         self.past.clone_from(&src.past);
     }
 }
+
+/// Go has no solved positions or perfect judge (at these sizes neither is known).
+impl Oracle for Go {}

@@ -1,4 +1,5 @@
-//! The run directory: every file a training run reads and writes, and the create/resume rules.
+//! The run directory: the layout of every file a training run writes, as a data format that
+//! self-play writes and the arena reads (like KataGo's dataio).
 //!
 //! ```text
 //! RUN_DIR/config.toml               effective configuration
@@ -9,19 +10,21 @@
 //! RUN_DIR/metrics.jsonl, metrics.csv, plots/
 //! ```
 //!
-//! A directory is a run when it holds `state.json`, which creation writes last.
+//! A directory is a run when it holds `state.json`, which creation writes last. What goes into
+//! `config.toml` is the trainer's business: this module moves its text.
 
 use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use rzero_engine::atomic;
+use crate::atomic;
 
-use crate::config::{Config, Overrides};
-
+#[cfg(feature = "network")]
+pub mod checkpoints;
+pub mod metrics;
 mod state;
 
-pub use state::{RECENT_ITERATIONS, RunState, STATE_FORMAT};
+pub use state::{MAX_RECENT_ITERATIONS, RECENT_ITERATIONS, RunState, STATE_FORMAT};
 
 /// Why a run directory cannot be created, resumed or read; always one line.
 #[derive(Debug, thiserror::Error)]
@@ -35,7 +38,7 @@ pub enum RunDirError {
     /// Resuming or reading something that is not a run.
     #[error("{} is not a run directory (it has no state.json)", .0.display())]
     NotARun(PathBuf),
-    /// A flag given with `--resume` contradicts the run's configuration.
+    /// A value given on resuming contradicts the run's configuration.
     #[error("{}: the run has {key} = {run}, not {requested}; it cannot change on --resume", path.display())]
     Mismatch {
         /// The run directory.
@@ -47,6 +50,13 @@ pub enum RunDirError {
         /// The flag's value.
         requested: String,
     },
+    /// A checkpoints folder without a checkpoint.
+    #[error("{} holds no checkpoints yet", .0.display())]
+    NoCheckpoints(PathBuf),
+    /// A checkpoint's metadata cannot be read (the message names it).
+    #[cfg(feature = "network")]
+    #[error(transparent)]
+    Checkpoint(#[from] crate::network::NetError),
     /// A run file is unreadable or inconsistent.
     #[error("{}: {message}", path.display())]
     Corrupt {
@@ -65,7 +75,7 @@ pub enum RunDirError {
     },
 }
 
-fn io_err(path: &Path) -> impl FnOnce(io::Error) -> RunDirError + '_ {
+pub(crate) fn io_err(path: &Path) -> impl FnOnce(io::Error) -> RunDirError + '_ {
     move |source| RunDirError::Io {
         path: path.to_owned(),
         source,
@@ -78,22 +88,10 @@ pub struct RunDir {
     root: PathBuf,
 }
 
-/// A run opened for resuming.
-#[derive(Debug)]
-pub struct Resumed {
-    /// The directory.
-    pub run: RunDir,
-    /// Its configuration (with any budget flags applied).
-    pub config: Config,
-    /// Its state at the latest checkpoint.
-    pub state: RunState,
-    /// Temporary files left by an interrupted process, now removed.
-    pub cleaned: Vec<PathBuf>,
-}
-
 impl RunDir {
-    /// Creates a new run in `root` (which may exist if empty), writing its config and state.
-    pub fn create(root: &Path, config: &Config) -> Result<RunDir, RunDirError> {
+    /// Creates a new run in `root` (which may exist if empty): its folders, `config` as
+    /// `config.toml`, then `state` as `state.json`.
+    pub fn create(root: &Path, config: &str, state: &RunState) -> Result<RunDir, RunDirError> {
         if root.join(STATE).exists() {
             return Err(RunDirError::AlreadyARun(root.to_owned()));
         }
@@ -115,7 +113,7 @@ impl RunDir {
             fs::create_dir_all(&dir).map_err(io_err(&dir))?;
         }
         run.write_config(config)?;
-        run.write_state(&RunState::new(config))?;
+        run.write_state(state)?;
         Ok(run)
     }
 
@@ -126,41 +124,6 @@ impl RunDir {
         }
         Ok(RunDir {
             root: root.to_owned(),
-        })
-    }
-
-    /// Opens a run to continue it: reads its config and state, checks that `overrides` do not
-    /// contradict the run (game, size, komi and seed are fixed), applies the budget and thread
-    /// flags, rewrites the config, and removes stale temporary files.
-    pub fn resume(root: &Path, overrides: &Overrides) -> Result<Resumed, RunDirError> {
-        let run = RunDir::open(root)?;
-        let mut config = run.read_config()?;
-        let state = run.read_state()?;
-        if state.game != config.game.name.name() {
-            let message = format!(
-                "state is for {}, config for {}",
-                state.game, config.game.name
-            );
-            return Err(RunDirError::Corrupt {
-                path: run.state_path(),
-                message,
-            });
-        }
-        check_fixed(root, &config, overrides)?;
-        let config_path = run.config_path();
-        let invalid = |e: crate::ConfigError| RunDirError::Corrupt {
-            path: config_path.clone(),
-            message: e.to_string(),
-        };
-        overrides.apply(&mut config).map_err(invalid)?;
-        config.validate().map_err(invalid)?;
-        run.write_config(&config)?;
-        let cleaned = run.clean_stale()?;
-        Ok(Resumed {
-            run,
-            config,
-            state,
-            cleaned,
         })
     }
 
@@ -220,17 +183,15 @@ impl RunDir {
     }
 
     /// Writes `config.toml` atomically.
-    pub fn write_config(&self, config: &Config) -> Result<(), RunDirError> {
+    pub fn write_config(&self, toml: &str) -> Result<(), RunDirError> {
         let path = self.config_path();
-        atomic::write(&path, config.to_toml().as_bytes()).map_err(io_err(&path))
+        atomic::write(&path, toml.as_bytes()).map_err(io_err(&path))
     }
 
-    /// Reads and validates `config.toml`.
-    pub fn read_config(&self) -> Result<Config, RunDirError> {
-        Config::read(&self.config_path()).map_err(|e| RunDirError::Corrupt {
-            path: self.config_path(),
-            message: e.to_string(),
-        })
+    /// The text of `config.toml`.
+    pub fn read_config(&self) -> Result<String, RunDirError> {
+        let path = self.config_path();
+        fs::read_to_string(&path).map_err(io_err(&path))
     }
 
     /// Writes `state.json` atomically.
@@ -296,7 +257,7 @@ impl RunDir {
     }
 
     /// Removes the temporary files of interrupted atomic writes (see
-    /// [`rzero_engine::atomic::temp_path`]) from every run folder; returns what it removed.
+    /// [`crate::atomic::temp_path`]) from every run folder; returns what it removed.
     pub fn clean_stale(&self) -> Result<Vec<PathBuf>, RunDirError> {
         let mut dirs = vec![self.root.clone(), self.replay_dir(), self.plots_dir()];
         dirs.push(self.checkpoints_dir());
@@ -323,49 +284,12 @@ pub fn checkpoint_name(iteration: u64) -> String {
     format!("iter-{iteration:06}")
 }
 
-/// Refuses flags that would change what a resumed run is.
-fn check_fixed(root: &Path, config: &Config, o: &Overrides) -> Result<(), RunDirError> {
-    let fixed = [
-        (
-            "game.name",
-            config.game.name.to_string(),
-            o.game.map(|g| g.to_string()),
-        ),
-        (
-            "game.size",
-            config.game.size.to_string(),
-            o.size.map(|s| s.to_string()),
-        ),
-        (
-            "game.komi",
-            config.game.komi.to_string(),
-            o.komi.map(|k| k.to_string()),
-        ),
-        (
-            "run.seed",
-            config.run.seed.to_string(),
-            o.seed.map(|s| s.to_string()),
-        ),
-    ];
-    for (key, run, requested) in fixed {
-        if let Some(requested) = requested.filter(|r| *r != run) {
-            return Err(RunDirError::Mismatch {
-                path: root.to_owned(),
-                key,
-                run,
-                requested,
-            });
-        }
-    }
-    Ok(())
-}
-
 fn is_temp_file(path: &Path) -> bool {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy())
         .unwrap_or_default();
-    // `.tmp.png`: charts keep their extension while being written (see `plot`).
+    // `.tmp.png`: charts keep their extension while being written (see `report::plot`).
     let temp_suffix = name.ends_with(".tmp") || name.ends_with(".tmp.png");
     name.starts_with('.') && temp_suffix && path.is_file()
 }

@@ -1,10 +1,11 @@
-//! The checkpoints of a self-play run, as the ladder and the accuracy curve choose them.
+//! The checkpoints of a run, listed with their metadata, and picked by stride (as the arena's
+//! ladder and accuracy curve choose them).
 
 use std::path::{Path, PathBuf};
 
-use rzero_engine::network::checkpoint::{CheckpointMeta, read_meta};
-use rzero_selfplay::metrics::{self, IterationMetrics};
-use rzero_selfplay::rundir::RunDir;
+use super::metrics::{self, IterationMetrics, MetricsError};
+use super::{RunDir, RunDirError, io_err};
+use crate::network::checkpoint::{CheckpointMeta, read_meta};
 
 /// A checkpoint of a run.
 #[derive(Clone, Debug)]
@@ -17,8 +18,8 @@ pub struct Checkpoint {
 
 /// Every checkpoint directory (with its metadata) under `dir`, in name (= iteration) order;
 /// an error if there is none.
-pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, RunDirError> {
+    let entries = std::fs::read_dir(dir).map_err(io_err(dir))?;
     let mut dirs: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("meta.json").is_file())
@@ -29,11 +30,11 @@ pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, String> {
         .collect();
     dirs.sort();
     if dirs.is_empty() {
-        return Err(format!("{} holds no checkpoints yet", dir.display()));
+        return Err(RunDirError::NoCheckpoints(dir.to_owned()));
     }
     dirs.into_iter()
         .map(|dir| {
-            let meta = read_meta(&dir).map_err(|e| e.to_string())?;
+            let meta = read_meta(&dir)?;
             Ok(Checkpoint { dir, meta })
         })
         .collect()
@@ -56,8 +57,8 @@ pub fn every_nth<T>(items: Vec<T>, n: usize) -> Vec<T> {
 pub fn metrics_of(
     run: &RunDir,
     checkpoints: &[Checkpoint],
-) -> Result<Vec<IterationMetrics>, String> {
-    let records = metrics::read(&run.metrics_jsonl()).map_err(|e| e.to_string())?;
+) -> Result<Vec<IterationMetrics>, MetricsError> {
+    let records = metrics::read(&run.metrics_jsonl())?;
     Ok(checkpoints
         .iter()
         .map(|c| {

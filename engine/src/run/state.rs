@@ -2,20 +2,18 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::config::Config;
-
 /// Version of the `state.json` layout.
 pub const STATE_FORMAT: u32 = 1;
 
-/// Progress of a run as of its latest checkpoint. Random streams are derived from `seed` and the
-/// iteration number (see [`crate::seed`]), so the iteration is the whole stream position.
+/// Progress of a run as of its latest checkpoint. Self-play derives its random streams from
+/// `seed` and the iteration number, so the iteration is the whole stream position.
 #[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
 pub struct RunState {
     /// Layout version, [`STATE_FORMAT`].
     pub format: u32,
     /// Game name (`Game::NAME`).
     pub game: String,
-    /// [`Config::hash_hex`] of the configuration the run was created with.
+    /// The hash of the configuration the run was created with (hex).
     pub config_hash: String,
     /// Iterations completed: the next iteration to run (0-based).
     pub iteration: u64,
@@ -51,18 +49,19 @@ pub const RECENT_ITERATIONS: usize = 10;
 pub const MAX_RECENT_ITERATIONS: usize = 100;
 
 impl RunState {
-    /// The state of a run that has not started.
-    pub fn new(config: &Config) -> RunState {
+    /// The state of a run of `game` that has not started, from a configuration hashing to
+    /// `config_hash`, with `seed`.
+    pub fn new(game: &str, config_hash: String, seed: u64) -> RunState {
         RunState {
             format: STATE_FORMAT,
-            game: config.game.name.name().to_owned(),
-            config_hash: config.hash_hex(),
+            game: game.to_owned(),
+            config_hash,
             iteration: 0,
             total_games: 0,
             total_samples: 0,
             wall_seconds: 0.0,
             core_seconds: 0.0,
-            seed: config.run.seed,
+            seed,
             checkpoint: None,
             elo: 0.0,
             recent_iteration_seconds: Vec::new(),

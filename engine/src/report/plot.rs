@@ -1,6 +1,6 @@
 //! PNG charts of a run's metrics: `plots/losses.png` and `plots/strength.png`.
 //!
-//! Text uses a font embedded in the binary (DejaVu Sans, `selfplay/assets/`), registered with
+//! Text uses a font embedded in the binary (DejaVu Sans, `engine/assets/`), registered with
 //! plotters' `ab_glyph` backend, so no system font or font library is needed. (When the
 //! workspace also enables plotters' `ttf` feature, plotters draws with system fonts instead.)
 
@@ -8,14 +8,13 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use crate::atomic;
+use crate::run::RunDir;
+use crate::run::metrics::{self, IterationMetrics, MetricsError};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use rzero_engine::atomic;
 
-use crate::metrics::{self, IterationMetrics, MetricsError};
-use crate::rundir::RunDir;
-
-const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 const FAMILY: &str = "sans-serif";
 
 /// Why charts could not be drawn; always one line.

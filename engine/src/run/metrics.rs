@@ -9,7 +9,7 @@ use std::fs::{self, OpenOptions};
 use std::io::{self, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use rzero_engine::atomic;
+use crate::atomic;
 use serde::{Deserialize, Serialize};
 
 /// One iteration's record. Cumulative fields say so; `None` means not measured.

@@ -1,0 +1,88 @@
+//! What sits at a board: a player that may also resign, fail, take moves back and start a new
+//! seeded game.
+
+use std::time::Duration;
+
+use crate::bot::{Bot, BotError, Decision};
+use crate::game::{Action, Game};
+
+/// What a player does on its turn.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Turn {
+    /// Plays a move (checked for legality by the caller).
+    Play(Decision),
+    /// Gives the game up.
+    Resign,
+}
+
+/// Why a player could not go on; it loses the game.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Failure {
+    /// It sent a move that does not parse or is not legal.
+    #[error("illegal move {0}")]
+    Illegal(String),
+    /// It did not answer in time.
+    #[error("no answer in time")]
+    Timeout,
+    /// It failed otherwise (a crashed engine, closed input, a refused command).
+    #[error("{0}")]
+    Crash(String),
+}
+
+impl From<BotError> for Failure {
+    fn from(e: BotError) -> Failure {
+        Failure::Crash(e.to_string())
+    }
+}
+
+/// Anything that takes part in games.
+pub trait Contestant<G: Game> {
+    /// Its name.
+    fn name(&self) -> String;
+    /// A new game starts from `start`; `seed` seeds this game's random choices.
+    fn new_game(&mut self, start: &G, seed: u64) -> Result<(), Failure>;
+    /// Its move in `game`.
+    fn turn(&mut self, game: &G) -> Result<Turn, Failure>;
+    /// `action` was played in `game` (by anyone, its own moves included).
+    fn observe(&mut self, game: &G, action: Action) -> Result<(), Failure>;
+    /// The last `plies` moves were taken back.
+    fn undo(&mut self, plies: usize) -> Result<(), Failure>;
+    /// What it would play in `game`, without changing the game it follows.
+    fn hint(&mut self, game: &G) -> Result<Turn, Failure> {
+        self.turn(game)
+    }
+    /// Thinking time per move from now on (GTP time control); `None` restores its own.
+    fn set_move_time(&mut self, time: Option<Duration>) {
+        let _ = time;
+    }
+}
+
+/// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a
+/// take-back resets it, and it keeps its own seed (a bot rebuilt per game for a seed is the
+/// arena's `BotPlayer`).
+pub struct BotSeat<'a, G: Game>(pub &'a mut dyn Bot<G>);
+
+impl<G: Game> Contestant<G> for BotSeat<'_, G> {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+
+    fn new_game(&mut self, _start: &G, _seed: u64) -> Result<(), Failure> {
+        self.0.reset();
+        Ok(())
+    }
+
+    fn turn(&mut self, game: &G) -> Result<Turn, Failure> {
+        Ok(Turn::Play(self.0.choose(game)?))
+    }
+
+    fn observe(&mut self, game: &G, action: Action) -> Result<(), Failure> {
+        self.0.observe(game, action);
+        Ok(())
+    }
+
+    fn undo(&mut self, _plies: usize) -> Result<(), Failure> {
+        self.0.reset();
+        Ok(())
+    }
+}
