@@ -1,10 +1,10 @@
 //! Crash-safe file writing: write a temporary file beside the target, sync it, rename it over.
 //!
 //! A reader (or a run resumed after `kill -9`) sees either the old file or the new one, never a
-//! torn write.
+//! torn write. Line logs ([`append_line`]) repair an append that was cut short instead.
 
-use std::fs::{self, File};
-use std::io::{self, Write};
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -42,6 +42,43 @@ pub fn sync_parent(path: &Path) -> io::Result<()> {
     match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => File::open(dir)?.sync_all(),
         _ => Ok(()),
+    }
+}
+
+/// Appends `line` (a whole line, newline included) to the log at `path` (created if missing),
+/// then flushes and syncs. An unterminated last line is an interrupted earlier append: it is cut
+/// off first, unless `complete` accepts it (a line edited by hand), which is then terminated.
+pub fn append_line(path: &Path, line: &[u8], complete: impl Fn(&[u8]) -> bool) -> io::Result<()> {
+    let mut file = OpenOptions::new()
+        .read(true)
+        .append(true)
+        .create(true)
+        .open(path)?;
+    repair_tail(&mut file, complete)?;
+    file.write_all(line)?;
+    file.flush()?;
+    file.sync_all()
+}
+
+/// Makes a non-empty log end in a newline (see [`append_line`]).
+fn repair_tail(file: &mut File, complete: impl Fn(&[u8]) -> bool) -> io::Result<()> {
+    if file.seek(SeekFrom::End(0))? == 0 {
+        return Ok(());
+    }
+    file.seek(SeekFrom::End(-1))?;
+    let mut last = [0u8];
+    file.read_exact(&mut last)?;
+    if last[0] == b'\n' {
+        return Ok(());
+    }
+    let mut bytes = Vec::new();
+    file.seek(SeekFrom::Start(0))?;
+    file.read_to_end(&mut bytes)?;
+    let start = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
+    if complete(&bytes[start..]) {
+        file.write_all(b"\n")
+    } else {
+        file.set_len(start as u64)
     }
 }
 

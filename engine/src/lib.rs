@@ -2,6 +2,7 @@
 //!
 //! - [`atomic`]: crash-safe file writes (temp file + rename);
 //! - [`game`]: the [`Game`] trait every game implements;
+//! - [`hash`]: FNV-1a, the one stable hash (configurations, checksums);
 //! - [`evaluator`]: the batched [`Evaluator`] interface the search calls at its leaves;
 //! - [`symmetry`]: board symmetries for data augmentation;
 //! - [`search`]: Monte Carlo tree search (UCT, PUCT, Gumbel) over any game;
@@ -22,6 +23,7 @@ pub mod contest;
 pub mod evaluator;
 pub mod evaluators;
 pub mod game;
+pub mod hash;
 pub mod minimax;
 #[cfg(feature = "network")]
 pub mod network;

@@ -1,5 +1,90 @@
-//! rzero-games: the games rzero plays, each behind the engine's [`rzero_engine::Game`] trait.
+//! rzero-games: the games rzero plays, each behind the engine's [`rzero_engine::Game`] trait,
+//! and [`GameKind`], which names one of them on command lines and in files.
 
 pub mod connect4;
 pub mod go;
 pub mod tictactoe;
+
+use std::fmt;
+use std::str::FromStr;
+
+use rzero_engine::Game;
+use serde::{Deserialize, Serialize};
+
+/// The games, by the name command lines, configurations and checkpoints use ([`Game::NAME`]).
+#[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum GameKind {
+    /// Tic-tac-toe, 3x3.
+    TicTacToe,
+    /// Connect-four, 7 columns x 6 rows.
+    Connect4,
+    /// Go on a square board.
+    Go,
+}
+
+impl GameKind {
+    /// Every game, in this order.
+    pub const ALL: [GameKind; 3] = [GameKind::TicTacToe, GameKind::Connect4, GameKind::Go];
+
+    /// Its name, the game's [`Game::NAME`].
+    pub fn name(self) -> &'static str {
+        match self {
+            GameKind::TicTacToe => tictactoe::TicTacToe::NAME,
+            GameKind::Connect4 => connect4::Connect4::NAME,
+            GameKind::Go => go::Go::NAME,
+        }
+    }
+}
+
+impl fmt::Display for GameKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is no game's.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownGame(pub String);
+
+impl fmt::Display for UnknownGame {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "unknown game `{}`, expected tictactoe, connect4 or go",
+            self.0
+        )
+    }
+}
+
+impl std::error::Error for UnknownGame {}
+
+impl FromStr for GameKind {
+    type Err = UnknownGame;
+
+    fn from_str(s: &str) -> Result<Self, UnknownGame> {
+        GameKind::ALL
+            .into_iter()
+            .find(|g| g.name() == s)
+            .ok_or_else(|| UnknownGame(s.to_owned()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::GameKind;
+
+    #[test]
+    fn names_round_trip_and_match_serde() {
+        for kind in GameKind::ALL {
+            assert_eq!(kind.name().parse::<GameKind>(), Ok(kind));
+            let json = serde_json::to_string(&kind).unwrap();
+            assert_eq!(json, format!("\"{}\"", kind.name()));
+        }
+        let err = "chess".parse::<GameKind>().unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "unknown game `chess`, expected tictactoe, connect4 or go"
+        );
+    }
+}

@@ -9,13 +9,14 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
+use crate::budget::Budget;
 use crate::config::{self, ConfigError, GameKind, Overrides};
-use crate::driver::{self, Budget, Session};
 use crate::error::Error;
+use crate::iteration::AlphaZeroStep;
 use crate::progress::Progress;
 use crate::rundir;
 use crate::td0::{self, TdRun};
-use crate::training_loop::Trainer;
+use crate::training_loop::{self, Session};
 
 /// What `selfplay` was asked to do.
 #[derive(Clone, PartialEq, Debug)]
@@ -135,10 +136,10 @@ fn train(session: Session, progress: bool) -> Result<(), Error> {
 
 fn train_game<G: Oracle>(game: &G, mut session: Session, visible: bool) -> Result<(), Error> {
     let checkpoint = session.run.state_checkpoint(&session.state)?;
-    let mut trainer = Trainer::new(game, &session.config, checkpoint.as_deref())?;
+    let mut trainer = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
     let run = &session.config.run;
     let mut progress = Progress::new(Budget::new(run.iterations, run.hours), visible);
-    let result = driver::drive(game, &mut session, &mut trainer, &mut progress);
+    let result = training_loop::drive(game, &mut session, &mut trainer, &mut progress);
     progress.clear();
     let ran = result?;
     let done = session.state.iteration;

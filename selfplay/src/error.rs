@@ -6,7 +6,7 @@ use rzero_engine::run::metrics::MetricsError;
 
 use crate::config::ConfigError;
 use crate::replay::ReplayError;
-use crate::training_loop::TrainError;
+use crate::step::TrainError;
 
 /// Anything that stops a command.
 #[derive(Debug, thiserror::Error)]
@@ -29,9 +29,9 @@ pub enum Error {
     /// The training step failed.
     #[error(transparent)]
     Train(#[from] TrainError),
-    /// The TD(0) baseline failed (its message names the file).
-    #[error("{0}")]
-    Td(String),
+    /// The TD(0) baseline failed.
+    #[error(transparent)]
+    Td(#[from] crate::td0::TdError),
     /// Any other I/O failure, with its path.
     #[error("{}: {source}", path.display())]
     Io {

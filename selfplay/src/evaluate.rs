@@ -5,10 +5,10 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 use rand::seq::index;
 use rzero_engine::bot::{Bot, MctsBot};
-use rzero_engine::contest::{BotSeat, Contestant, Ending, mean_score, play_pairs};
-use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator};
-use rzero_engine::oracle::{self, Oracle, Problem};
-use rzero_engine::search::{Budget, SearchConfig};
+use rzero_engine::contest::{BotSeat, Contestant, Ending, Loss, mean_score, play_pairs};
+use rzero_engine::network::{EvalOptions, InferenceNet, NetError, NetEvaluator};
+use rzero_engine::oracle::{self, Oracle, OracleError, Problem};
+use rzero_engine::search::{Budget, SearchConfig, SearchError};
 use rzero_engine::{Evaluator, Game};
 
 /// Random plies that open each pair of match games (the pair swaps colours), so deterministic
@@ -17,6 +17,23 @@ const OPENING_PLIES: usize = 2;
 /// Positions per network call when scoring solved positions.
 const CHUNK: usize = 256;
 
+/// Why an evaluation failed; one line.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    /// The network does not fit the game.
+    #[error(transparent)]
+    Net(#[from] NetError),
+    /// The search refused its configuration.
+    #[error(transparent)]
+    Search(#[from] SearchError),
+    /// The solved positions could not be had.
+    #[error(transparent)]
+    Oracle(#[from] OracleError),
+    /// A player failed in a match game (a bot error, never a legal loss).
+    #[error("a match game was lost: {0}")]
+    Game(#[from] Loss),
+}
+
 /// A searching player of `net` with `search` (noise and temperature off, the MCTS-solver on,
 /// as in the rollout reference).
 pub fn net_bot<G: Game>(
@@ -24,8 +41,8 @@ pub fn net_bot<G: Game>(
     game: &G,
     search: SearchConfig,
     simulations: usize,
-) -> Result<MctsBot<G, NetEvaluator<G>>, String> {
-    let evaluator = NetEvaluator::new(net, game, EvalOptions::default()).map_err(|e| e.0)?;
+) -> Result<MctsBot<G, NetEvaluator<G>>, EvalError> {
+    let evaluator = NetEvaluator::new(net, game, EvalOptions::default())?;
     let config = SearchConfig {
         budget: Budget::simulations(simulations.max(1) as u32),
         root_noise: false,
@@ -33,7 +50,7 @@ pub fn net_bot<G: Game>(
         solver: true,
         ..search
     };
-    MctsBot::new("net", config, evaluator).map_err(|e| e.to_string())
+    Ok(MctsBot::new("net", config, evaluator)?)
 }
 
 /// The score of `a` against `b` (wins + draws / 2, per game) over `games` games from `game`
@@ -45,12 +62,12 @@ pub fn match_score<G: Game>(
     b: &mut dyn Bot<G>,
     games: usize,
     rng: &mut SmallRng,
-) -> Result<f64, String> {
+) -> Result<f64, EvalError> {
     let seats: [&mut dyn Contestant<G>; 2] = [&mut BotSeat(a), &mut BotSeat(b)];
     let played = play_pairs(game, seats, games, OPENING_PLIES, rng);
     for pair in &played {
         if let Ending::Lost { why, .. } = &pair.played.ending {
-            return Err(format!("an evaluation game failed: {why}"));
+            return Err(why.clone().into());
         }
     }
     Ok(mean_score(&played))
@@ -63,13 +80,13 @@ pub fn optimal_share<G: Oracle>(
     game: &G,
     net: &InferenceNet,
     rng: &mut SmallRng,
-) -> Result<Option<f64>, String> {
+) -> Result<Option<f64>, EvalError> {
     let Some(sample) = G::EVAL_SAMPLE else {
         return Ok(None);
     };
-    let positions = G::set_positions(sample.set).map_err(|e| e.to_string())?;
+    let positions = G::set_positions(sample.set)?;
     let positions = sample_positions(positions, sample.positions, rng);
-    let set = oracle::solve(G::set_title(sample.set), positions).map_err(|e| e.to_string())?;
+    let set = oracle::solve(G::set_title(sample.set), positions)?;
     share(game, net, &set.problems).map(Some)
 }
 
@@ -91,12 +108,12 @@ fn sample_positions<G>(mut positions: Vec<G>, take: usize, rng: &mut SmallRng) -
 }
 
 /// The share of `problems` where the network's top prior is an optimal move.
-fn share<G: Game>(game: &G, net: &InferenceNet, problems: &[Problem<G>]) -> Result<f64, String> {
+fn share<G: Game>(game: &G, net: &InferenceNet, problems: &[Problem<G>]) -> Result<f64, EvalError> {
     let options = EvalOptions {
         cache_size: 0,
         ..EvalOptions::default()
     };
-    let mut evaluator = NetEvaluator::new(net.clone(), game, options).map_err(|e| e.0)?;
+    let mut evaluator = NetEvaluator::new(net.clone(), game, options)?;
     let a = game.num_actions();
     let mut hits = 0;
     for chunk in problems.chunks(CHUNK) {

@@ -5,26 +5,30 @@
 //! - [`replay`]: training samples, compact per-iteration chunks and the replay window;
 //! - [`progress`]: the terminal progress display of a run;
 //! - [`seed`]: reproducible random streams;
-//! - [`driver`]: the iteration loop's bookkeeping (budget, state, checkpoints, metrics);
-//! - [`training_loop`]: the self-play and training step itself, built on [`play_games`]
-//!   (batched self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps),
-//!   [`evaluate`] (matches, solved positions) and [`timed`] (network time);
-//! - [`td0`]: the tabular TD(0) baseline (`--method td0`);
+//! - [`budget`]: how long a run goes and how much of it is spent;
+//! - [`step`]: one iteration's step as the loop sees it (context, report, error);
+//! - [`training_loop`]: the loop of iterations and its bookkeeping (state, chunks, metrics,
+//!   checkpoints);
+//! - [`iteration`]: the AlphaZero step of one iteration, built on [`play_games`] (batched
+//!   self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps), [`evaluate`]
+//!   (matches, solved positions) and [`timed`] (network time);
+//! - [`td0`]: the tabular TD(0) baseline (`selfplay td0`);
 //! - [`app`]: the commands behind the command line, and [`error`] their error.
 
 pub mod app;
+pub mod budget;
 pub mod config;
-pub mod driver;
 pub mod error;
 pub mod evaluate;
 pub mod fork;
-mod hash;
+pub mod iteration;
 pub mod learn;
 pub mod play_games;
 pub mod progress;
 pub mod replay;
 pub mod rundir;
 pub mod seed;
+pub mod step;
 pub mod td0;
 pub mod timed;
 pub mod training_loop;

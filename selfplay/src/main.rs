@@ -3,9 +3,8 @@
 //! ```text
 //! selfplay --game <tictactoe|connect4|go> [--size N] [--komi K] --out RUN_DIR
 //!          [--config FILE.toml] [--iterations N | --hours H] [--threads T] [--seed S]
-//! selfplay --resume RUN_DIR [--iterations N | --hours H] [--threads T]
-//! selfplay --game tictactoe --method td0 --out DIR [--games N] [--alpha A] [--epsilon E]
-//!          [--eval-every N] [--seed S]
+//! selfplay resume RUN_DIR [--iterations N | --hours H] [--threads T]
+//! selfplay td0 --out DIR [--games N] [--alpha A] [--epsilon E] [--eval-every N] [--seed S]
 //! selfplay plot RUN_DIR
 //! ```
 //!
@@ -14,20 +13,28 @@
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use rzero_engine::td::TdConfig;
 use rzero_selfplay::app::{self, Command};
 use rzero_selfplay::td0::TdRun;
 use rzero_selfplay::{GameKind, Overrides};
 
-/// Trains an AlphaZero network by self-play, in a run directory that can be resumed.
+/// Trains an AlphaZero network by self-play, in a run directory that can be resumed. Without a
+/// subcommand it starts a run.
 #[derive(Parser, Debug)]
 #[command(name = "selfplay", args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Sub>,
-    /// Game to train (or set [game] name in --config).
-    #[arg(long, value_enum)]
+    #[command(flatten)]
+    start: StartArgs,
+}
+
+/// Starting a run.
+#[derive(Args, Debug)]
+struct StartArgs {
+    /// Game to train: tictactoe, connect4 or go (or set [game] name in --config).
+    #[arg(long)]
     game: Option<GameKind>,
     /// Board size (Go: 2..=19, presets tuned for 5..=9).
     #[arg(long)]
@@ -36,11 +43,21 @@ struct Cli {
     #[arg(long, allow_negative_numbers = true)]
     komi: Option<f64>,
     /// Run directory to create (must not exist, or be empty).
-    #[arg(long, value_name = "RUN_DIR", conflicts_with = "resume")]
+    #[arg(long, value_name = "RUN_DIR")]
     out: Option<PathBuf>,
     /// TOML file over the game's preset; it may set only some keys.
-    #[arg(long, value_name = "FILE.toml", conflicts_with = "resume")]
+    #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
+    #[command(flatten)]
+    budget: BudgetArgs,
+    /// Seed of every random stream.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+/// How long a run goes, and on how many threads: what may change when it is resumed.
+#[derive(Args, Debug)]
+struct BudgetArgs {
     /// Stop after this many iterations in total.
     #[arg(long, conflicts_with = "hours")]
     iterations: Option<u64>,
@@ -50,40 +67,39 @@ struct Cli {
     /// Worker threads.
     #[arg(long)]
     threads: Option<usize>,
-    /// Seed of every random stream.
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Continue the run in this directory.
-    #[arg(long, value_name = "RUN_DIR")]
-    resume: Option<PathBuf>,
-    /// The learner: AlphaZero, or the tabular TD(0) baseline (tic-tac-toe only).
-    #[arg(long, value_enum, default_value = "alphazero")]
-    method: Method,
-    /// TD(0): games to train in all.
-    #[arg(long, default_value_t = 50_000)]
-    games: u64,
-    /// TD(0): step size alpha, in (0, 1].
-    #[arg(long, default_value_t = 0.1)]
-    alpha: f32,
-    /// TD(0): chance of an exploratory move, in [0, 1].
-    #[arg(long, default_value_t = 0.1)]
-    epsilon: f32,
-    /// TD(0): measure against the solver (and save) every this many games.
-    #[arg(long, default_value_t = 1_000)]
-    eval_every: u64,
-}
-
-/// How `selfplay` learns.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, ValueEnum)]
-enum Method {
-    /// Self-play with tree search and a network.
-    Alphazero,
-    /// Sutton & Barto's tabular TD(0) on afterstate values.
-    Td0,
 }
 
 #[derive(Subcommand, Debug)]
 enum Sub {
+    /// Continue the run in RUN_DIR (its game, size, komi and seed are the run's).
+    Resume {
+        /// The run directory.
+        #[arg(value_name = "RUN_DIR")]
+        dir: PathBuf,
+        #[command(flatten)]
+        budget: BudgetArgs,
+    },
+    /// Sutton & Barto's tabular TD(0) on tic-tac-toe, measured against the exact solver.
+    Td0 {
+        /// The run directory (a rerun with the same one continues its table).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Games to train in all.
+        #[arg(long, default_value_t = 50_000)]
+        games: u64,
+        /// Step size alpha, in (0, 1].
+        #[arg(long, default_value_t = 0.1)]
+        alpha: f32,
+        /// Chance of an exploratory move, in [0, 1].
+        #[arg(long, default_value_t = 0.1)]
+        epsilon: f32,
+        /// Measure against the solver (and save) every this many games.
+        #[arg(long, default_value_t = 1_000)]
+        eval_every: u64,
+        /// Seed of the moves and ties.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
     /// Write PNG charts of a run's metrics into RUN_DIR/plots.
     Plot {
         /// The run directory.
@@ -114,74 +130,75 @@ fn main() -> ExitCode {
 }
 
 fn command(cli: Cli) -> Result<Command, String> {
-    if cli.method == Method::Td0 {
-        return td_command(cli);
-    }
-    let overrides = Overrides {
-        game: cli.game,
-        size: cli.size,
-        komi: cli.komi,
-        iterations: cli.iterations,
-        hours: cli.hours,
-        threads: cli.threads,
-        seed: cli.seed,
-    };
-    match (cli.command, cli.out, cli.resume) {
-        (Some(Sub::Plot { dir }), _, _) => Ok(Command::Plot { dir }),
-        (None, Some(out), None) => Ok(Command::Start {
-            out,
-            config_file: cli.config,
-            overrides,
+    match cli.command {
+        None => start_command(cli.start),
+        Some(Sub::Resume { dir, budget }) => Ok(Command::Resume {
+            dir,
+            overrides: budget.overrides(),
         }),
-        (None, None, Some(dir)) => Ok(Command::Resume { dir, overrides }),
-        _ => Err(
-            "pass --out RUN_DIR to start a run, --resume RUN_DIR to continue one, \
-                  or `plot RUN_DIR` (see --help)"
-                .into(),
-        ),
+        Some(Sub::Plot { dir }) => Ok(Command::Plot { dir }),
+        Some(Sub::Td0 {
+            out,
+            games,
+            alpha,
+            epsilon,
+            eval_every,
+            seed,
+        }) => td_command(TdRun {
+            out,
+            games,
+            eval_every,
+            config: TdConfig { alpha, epsilon },
+            seed,
+        }),
     }
 }
 
-/// `--method td0`: only the TD flags apply.
-fn td_command(cli: Cli) -> Result<Command, String> {
-    if cli.game.is_some_and(|g| g != GameKind::TicTacToe) {
-        return Err("--method td0 learns tic-tac-toe only (--game tictactoe)".into());
+impl BudgetArgs {
+    /// The flags over a configuration that these set.
+    fn overrides(self) -> Overrides {
+        Overrides {
+            iterations: self.iterations,
+            hours: self.hours,
+            threads: self.threads,
+            ..Overrides::default()
+        }
     }
-    let unused = [
-        ("--size", cli.size.is_some()),
-        ("--komi", cli.komi.is_some()),
-        ("--config", cli.config.is_some()),
-        ("--iterations", cli.iterations.is_some()),
-        ("--hours", cli.hours.is_some()),
-        ("--threads", cli.threads.is_some()),
-        ("--resume (rerun with the same --out)", cli.resume.is_some()),
-        ("plot", cli.command.is_some()),
-    ];
-    if let Some((flag, _)) = unused.iter().find(|(_, given)| *given) {
-        return Err(format!("{flag} does not apply to --method td0"));
+}
+
+fn start_command(start: StartArgs) -> Result<Command, String> {
+    let out = start.out.ok_or(
+        "pass --out RUN_DIR to start a run, or use `resume RUN_DIR`, `td0` or `plot RUN_DIR` \
+         (see --help)",
+    )?;
+    let overrides = Overrides {
+        game: start.game,
+        size: start.size,
+        komi: start.komi,
+        seed: start.seed,
+        ..start.budget.overrides()
+    };
+    Ok(Command::Start {
+        out,
+        config_file: start.config,
+        overrides,
+    })
+}
+
+/// Checks the TD(0) values that the flags' types do not.
+fn td_command(task: TdRun) -> Result<Command, String> {
+    let TdConfig { alpha, epsilon } = task.config;
+    if !(alpha > 0.0 && alpha <= 1.0) {
+        return Err(format!("--alpha {alpha} is not in (0, 1]"));
     }
-    let out = cli.out.ok_or("--method td0 needs --out DIR")?;
-    if !(cli.alpha > 0.0 && cli.alpha <= 1.0) {
-        return Err(format!("--alpha {} is not in (0, 1]", cli.alpha));
+    if !(0.0..=1.0).contains(&epsilon) {
+        return Err(format!("--epsilon {epsilon} is not in [0, 1]"));
     }
-    if !(0.0..=1.0).contains(&cli.epsilon) {
-        return Err(format!("--epsilon {} is not in [0, 1]", cli.epsilon));
-    }
-    if cli.eval_every == 0 {
+    if task.eval_every == 0 {
         return Err("--eval-every must be at least 1".into());
     }
-    Ok(Command::Td(TdRun {
-        out,
-        games: cli.games,
-        eval_every: cli.eval_every,
-        config: TdConfig {
-            alpha: cli.alpha,
-            epsilon: cli.epsilon,
-        },
-        seed: cli.seed.unwrap_or(1),
-    }))
+    Ok(Command::Td(task))
 }
-
 /// Clap's message on one line: the error, then its possible values or tip if it has them.
 fn one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();

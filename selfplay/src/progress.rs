@@ -8,7 +8,7 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rzero_engine::report::progress::{style, target};
 use rzero_engine::run::metrics::IterationMetrics;
 
-use crate::driver::Budget;
+use crate::budget::Budget;
 
 /// The progress bars of a run.
 pub struct Progress {

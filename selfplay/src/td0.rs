@@ -1,4 +1,4 @@
-//! `selfplay --method td0`: the tabular TD(0) baseline ([`rzero_engine::td`]) on tic-tac-toe,
+//! `selfplay td0`: the tabular TD(0) baseline ([`rzero_engine::td`]) on tic-tac-toe,
 //! measured every `eval_every` games against the exact solver.
 //!
 //! The run directory holds `td0.json` (the table, rewritten atomically at every measurement, so
@@ -9,14 +9,15 @@
 
 use std::path::{Path, PathBuf};
 
-use rzero_engine::bot::{Bot, MinimaxBot};
-use rzero_engine::minimax::{Minimax, reachable};
+use rand::SeedableRng;
+use rand::rngs::SmallRng;
+use rzero_engine::Game;
+use rzero_engine::bot::MinimaxBot;
+use rzero_engine::contest::{BotSeat, Contestant, Ending, Loss, play_pairs};
+use rzero_engine::oracle::{OracleError, Problem, problem_set};
 use rzero_engine::report::progress;
 use rzero_engine::td::{TABLE_FILE, TdBot, TdConfig, TdLearner, ValueTable};
-use rzero_engine::{Game, Player, Status};
 use rzero_games::tictactoe::TicTacToe;
-
-use crate::error::Error;
 
 /// The measurements' file name in the run directory.
 pub const CSV_FILE: &str = "td0.csv";
@@ -52,19 +53,46 @@ pub struct TdScore {
     pub losses: u64,
 }
 
+/// Why a TD(0) run failed; one line.
+#[derive(Debug, thiserror::Error)]
+pub enum TdError {
+    /// A file of the run directory cannot be written or read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The table cannot be read or written (the message names the file).
+    #[error("{0}")]
+    Table(String),
+    /// The solved positions could not be had.
+    #[error(transparent)]
+    Oracle(#[from] OracleError),
+    /// A player failed in a measurement game.
+    #[error("a measurement game was lost: {0}")]
+    Game(#[from] Loss),
+}
+
+fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> TdError + '_ {
+    move |source| TdError::Io {
+        path: path.to_owned(),
+        source,
+    }
+}
+
 /// Trains, measuring every `eval_every` games; returns the measurements of this call.
-pub fn run(task: &TdRun, progress: bool) -> Result<Vec<TdScore>, Error> {
+pub fn run(task: &TdRun, progress: bool) -> Result<Vec<TdScore>, TdError> {
     let game = TicTacToe::default();
-    let fail = Error::Td;
-    std::fs::create_dir_all(&task.out)
-        .map_err(|e| fail(format!("cannot create {}: {e}", task.out.display())))?;
+    std::fs::create_dir_all(&task.out).map_err(io_err(&task.out))?;
     let table_path = task.out.join(TABLE_FILE);
     let (table, mut done) = if table_path.is_file() {
-        ValueTable::load(&table_path, TicTacToe::NAME).map_err(fail)?
+        ValueTable::load(&table_path, TicTacToe::NAME).map_err(TdError::Table)?
     } else {
         (ValueTable::new(), 0)
     };
-    let mut judge = Judge::new(&game, task.seed)?;
+    let mut judge = Judge::new(task.seed)?;
     let mut learner = TdLearner::new(table, task.config, task.seed ^ done);
     let left = task.games.saturating_sub(done);
     let bar = progress::bar(
@@ -89,7 +117,7 @@ pub fn run(task: &TdRun, progress: bool) -> Result<Vec<TdScore>, Error> {
         learner
             .table
             .save(&table_path, TicTacToe::NAME, done)
-            .map_err(fail)?;
+            .map_err(TdError::Table)?;
         append_csv(&task.out.join(CSV_FILE), &score)?;
         scores.push(score);
     }
@@ -99,83 +127,59 @@ pub fn run(task: &TdRun, progress: bool) -> Result<Vec<TdScore>, Error> {
 
 /// The ground truth the greedy player is measured against.
 struct Judge {
-    positions: Vec<TicTacToe>,
-    optimal: Vec<Vec<usize>>,
+    problems: Vec<Problem<TicTacToe>>,
     /// Plays an optimal move, at random among them.
     perfect: MinimaxBot<TicTacToe>,
 }
 
 impl Judge {
-    fn new(game: &TicTacToe, seed: u64) -> Result<Judge, Error> {
-        let positions = reachable(game);
-        let mut solver = Minimax::new();
-        let optimal = positions
-            .iter()
-            .map(|p| solver.best_actions(p))
-            .collect::<Result<_, _>>()
-            .map_err(|e| Error::Td(e.to_string()))?;
-        let perfect = MinimaxBot::new(Some(seed));
+    fn new(seed: u64) -> Result<Judge, TdError> {
         Ok(Judge {
-            positions,
-            optimal,
-            perfect,
+            problems: problem_set::<TicTacToe>("all", None)?.problems,
+            perfect: MinimaxBot::new(Some(seed)),
         })
     }
 
-    fn score(&mut self, table: &ValueTable, games: u64, seed: u64) -> Result<TdScore, Error> {
+    fn score(&mut self, table: &ValueTable, games: u64, seed: u64) -> Result<TdScore, TdError> {
         let mut buf = Vec::new();
         let hits = self
-            .positions
+            .problems
             .iter()
-            .zip(&self.optimal)
-            .filter(|(p, best)| {
+            .filter(|p| {
                 table
-                    .best_moves(*p, &mut buf)
-                    .is_some_and(|(moves, _)| moves.iter().all(|m| best.contains(m)))
+                    .best_moves(&p.position, &mut buf)
+                    .is_some_and(|(moves, _)| moves.iter().all(|m| p.optimal.contains(m)))
             })
             .count();
+        let mut td = TdBot::new(table.clone(), seed);
+        let seats: [&mut dyn Contestant<TicTacToe>; 2] =
+            [&mut BotSeat(&mut td), &mut BotSeat(&mut self.perfect)];
+        let games_played = play_pairs(
+            &TicTacToe::default(),
+            seats,
+            EVAL_GAMES as usize,
+            0,
+            &mut SmallRng::seed_from_u64(seed),
+        );
         let mut losses = 0;
-        for g in 0..EVAL_GAMES {
-            let mut td = TdBot::new(table.clone(), seed ^ g);
-            let td_first = g % 2 == 0;
-            let status = play(&mut td, &mut self.perfect, td_first)?;
-            let td_side = if td_first {
-                Player::First
-            } else {
-                Player::Second
-            };
-            losses += u64::from(status.value_for(td_side) == Some(-1.0));
+        for game in &games_played {
+            if let Ending::Lost { why, .. } = &game.played.ending {
+                return Err(why.clone().into());
+            }
+            losses += u64::from(game.a_points() == 0.0);
         }
         Ok(TdScore {
             games,
             states: table.len(),
-            optimal_share: hits as f64 / self.positions.len() as f64,
+            optimal_share: hits as f64 / self.problems.len() as f64,
             losses,
         })
     }
 }
 
-/// One game of tic-tac-toe between two bots; `a_first` says who opens.
-fn play(
-    a: &mut dyn Bot<TicTacToe>,
-    b: &mut dyn Bot<TicTacToe>,
-    a_first: bool,
-) -> Result<Status, Error> {
-    let mut game = TicTacToe::default();
-    let mut a_moves = a_first;
-    while !game.status().is_over() {
-        let bot: &mut dyn Bot<TicTacToe> = if a_moves { &mut *a } else { &mut *b };
-        let decision = bot.choose(&game).map_err(|e| Error::Td(e.to_string()))?;
-        game.play(decision.action);
-        a_moves = !a_moves;
-    }
-    Ok(game.status())
-}
-
-fn append_csv(path: &Path, score: &TdScore) -> Result<(), Error> {
-    let io = |e: std::io::Error| Error::Td(format!("cannot write {}: {e}", path.display()));
+fn append_csv(path: &Path, score: &TdScore) -> Result<(), TdError> {
     let mut text = if path.is_file() {
-        std::fs::read_to_string(path).map_err(io)?
+        std::fs::read_to_string(path).map_err(io_err(path))?
     } else {
         format!("{CSV_HEADER}\n")
     };
@@ -183,5 +187,5 @@ fn append_csv(path: &Path, score: &TdScore) -> Result<(), Error> {
         "{},{},{:.6},{},{EVAL_GAMES}\n",
         score.games, score.states, score.optimal_share, score.losses
     ));
-    rzero_engine::atomic::write(path, text.as_bytes()).map_err(io)
+    rzero_engine::atomic::write(path, text.as_bytes()).map_err(io_err(path))
 }

@@ -71,14 +71,12 @@ fn a_run_is_created_once_then_resumed() {
     let (code, stderr) = selfplay(&start);
     assert_eq!(code, 0, "{stderr}");
     assert!(run.join("config.toml").is_file() && run.join("state.json").is_file());
-    fails_with(&start, "--resume");
-    fails_with(
-        &["--resume", path(&run), "--game", "go"],
-        "cannot change on --resume",
-    );
-    let (code, stderr) = selfplay(&["--resume", path(&run)]);
+    fails_with(&start, "selfplay resume");
+    // What a run is cannot be given on resuming.
+    fails_with(&["resume", path(&run), "--game", "go"], "--game");
+    let (code, stderr) = selfplay(&["resume", path(&run)]);
     assert!(code == 0 && stderr.contains("nothing to do"), "{stderr}");
-    fails_with(&["--resume", path(dir.path())], "not a run directory");
+    fails_with(&["resume", path(dir.path())], "not a run directory");
     fails_with(&["plot", path(dir.path())], "not a run directory");
     let empty = dir.path().join("empty");
     let config = rzero_selfplay::Config::preset(rzero_selfplay::GameKind::TicTacToe, None).unwrap();
@@ -111,7 +109,7 @@ fn bad_configs_name_the_file_and_key() {
 fn td0_trains_a_table_measures_it_and_continues_it() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("td");
-    let args = ["--method", "td0", "--out", path(&out), "--games", "4000"];
+    let args = ["td0", "--out", path(&out), "--games", "4000"];
     let (code, stderr) = selfplay(&[&args[..], &["--eval-every", "2000"]].concat());
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.contains("selfplay: td0: 4000 games"), "{stderr}");
@@ -129,7 +127,7 @@ fn td0_trains_a_table_measures_it_and_continues_it() {
         "{csv}"
     );
     // The same --out continues the table up to the new total.
-    let more = ["--method", "td0", "--out", path(&out), "--games", "5000"];
+    let more = ["td0", "--out", path(&out), "--games", "5000"];
     let (code, stderr) = selfplay(&more);
     assert_eq!(code, 0, "{stderr}");
     assert!(stderr.contains("td0: 5000 games"), "{stderr}");
@@ -140,13 +138,14 @@ fn td0_trains_a_table_measures_it_and_continues_it() {
 #[test]
 fn td0_flags_are_checked() {
     fn with<'a>(extra: &[&'a str]) -> Vec<&'a str> {
-        [&["--method", "td0", "--out", "x"][..], extra].concat()
+        [&["td0", "--out", "x"][..], extra].concat()
     }
-    fails_with(&with(&["--game", "connect4"]), "tic-tac-toe only");
+    // The training flags are not td0's: clap refuses them.
+    fails_with(&with(&["--game", "connect4"]), "--game");
     fails_with(&with(&["--alpha", "0"]), "--alpha 0 is not in (0, 1]");
     fails_with(&with(&["--epsilon", "1.5"]), "--epsilon 1.5");
-    fails_with(&with(&["--iterations", "3"]), "--iterations does not apply");
+    fails_with(&with(&["--iterations", "3"]), "--iterations");
     fails_with(&with(&["--eval-every", "0"]), "--eval-every");
-    fails_with(&["--method", "td0"], "needs --out");
-    fails_with(&["--method", "sarsa", "--out", "x"], "sarsa");
+    fails_with(&["td0"], "--out");
+    fails_with(&["sarsa", "--out", "x"], "sarsa");
 }

@@ -4,7 +4,6 @@ mod common;
 
 use std::fs;
 
-use rzero_engine::run::RunDir;
 use rzero_selfplay::rundir;
 use rzero_selfplay::{Config, GameKind, Overrides};
 
@@ -19,7 +18,7 @@ fn creates_into_a_missing_or_empty_directory() {
     let run = rundir::create(&fresh, &ttt()).unwrap();
     assert!(run.config_path().is_file() && run.state_path().is_file());
     assert!(run.checkpoints_dir().is_dir() && run.replay_dir().is_dir());
-    assert_eq!(run.read_config().unwrap(), ttt());
+    assert_eq!(rundir::read_config(&run).unwrap(), ttt());
     assert_eq!(run.read_state().unwrap(), rundir::initial_state(&ttt()));
     let empty = dir.path().join("empty");
     fs::create_dir(&empty).unwrap();
@@ -39,7 +38,7 @@ fn refuses_a_non_empty_directory_and_a_second_creation() {
     let run_dir = dir.path().join("run");
     rundir::create(&run_dir, &ttt()).unwrap();
     let err = rundir::create(&run_dir, &ttt()).unwrap_err().to_string();
-    assert!(err.contains("--resume"), "{err}");
+    assert!(err.contains("selfplay resume"), "{err}");
 }
 
 #[test]
@@ -75,7 +74,7 @@ fn resume_refuses_another_game_size_or_seed() {
     for flags in refused {
         let err = rundir::resume(dir.path(), &flags).unwrap_err().to_string();
         assert!(
-            err.contains("cannot change on --resume") && !err.contains('\n'),
+            err.contains("cannot change on resuming") && !err.contains('\n'),
             "{err}"
         );
     }
@@ -98,7 +97,7 @@ fn resume_applies_budget_flags_and_rewrites_the_config() {
     };
     let resumed = rundir::resume(dir.path(), &flags).unwrap();
     assert_eq!(resumed.config.run.iterations, 77);
-    let on_disk = resumed.run.read_config().unwrap();
+    let on_disk = rundir::read_config(&resumed.run).unwrap();
     assert_eq!((on_disk.run.iterations, on_disk.selfplay.threads), (77, 1));
     assert_eq!(on_disk.hash(), ttt().hash(), "budget flags keep the hash");
 }

@@ -1,5 +1,5 @@
 //! End to end through the real `selfplay` binary: a tiny tic-tac-toe run is killed (SIGKILL)
-//! once its first checkpoint is in place, resumed with `--resume`, and finishes with complete
+//! once its first checkpoint is in place, resumed with `selfplay resume`, and finishes with complete
 //! metrics and checkpoints; the run directory refuses another game. A run that trains beside
 //! self-play trains each iteration on the samples up to the one before, also after a resume.
 
@@ -67,7 +67,7 @@ fn a_killed_run_resumes_and_finishes() {
         "killed after {done} of {ITERATIONS} iterations"
     );
 
-    let out = selfplay().arg("--resume").arg(&run).output().unwrap();
+    let out = selfplay().arg("resume").arg(&run).output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     assert!(stderr.contains("resuming"), "{stderr}");
@@ -101,20 +101,21 @@ fn a_killed_run_resumes_and_finishes() {
     assert_eq!(state.iteration, ITERATIONS);
 
     let refused = selfplay()
-        .args(["--game", "connect4", "--resume"])
+        .arg("resume")
         .arg(&run)
+        .args(["--game", "connect4"])
         .output()
         .unwrap();
     assert!(!refused.status.success());
     let stderr = String::from_utf8_lossy(&refused.stderr);
-    assert!(stderr.contains("cannot change on --resume"), "{stderr}");
+    assert!(stderr.contains("--game"), "{stderr}");
     let over = selfplay()
         .args(["--game", "connect4", "--out"])
         .arg(&run)
         .output()
         .unwrap();
     assert!(!over.status.success());
-    assert!(String::from_utf8_lossy(&over.stderr).contains("--resume"));
+    assert!(String::from_utf8_lossy(&over.stderr).contains("selfplay resume"));
 }
 
 #[test]
@@ -133,7 +134,7 @@ fn an_overlapped_run_trains_on_the_previous_iterations_samples_across_a_resume()
     );
     succeeds(
         selfplay()
-            .arg("--resume")
+            .arg("resume")
             .arg(&run)
             .args(["--iterations", &ITERATIONS.to_string()]),
     );

@@ -10,8 +10,7 @@ use rand::SeedableRng;
 use rand::rngs::SmallRng;
 use rand::seq::SliceRandom;
 use rzero_engine::network::{
-    Batch, EvalOptions, LrSchedule, NetConfig, NetEvaluator, NetSize, SymmetryUse, TrainConfig,
-    Trainer,
+    Batch, EvalOptions, NetConfig, NetEvaluator, NetSize, SymmetryUse, TrainConfig, Trainer,
 };
 use rzero_engine::{Evaluator, Game};
 use rzero_games::tictactoe::TicTacToe;
@@ -207,35 +206,6 @@ fn training_is_deterministic_for_a_seed() {
     };
     assert_eq!(run(5), run(5));
     assert_ne!(run(5), run(6));
-}
-
-#[test]
-fn learning_rate_schedules() {
-    let at = |schedule, warmup_steps, step| {
-        let config = TrainConfig {
-            learning_rate: 0.1,
-            schedule,
-            warmup_steps,
-            ..TrainConfig::default()
-        };
-        config.learning_rate_at(step)
-    };
-    let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
-    assert!(close(at(LrSchedule::Constant, 0, 1000), 0.1));
-    let step = LrSchedule::Step {
-        every: 100,
-        gamma: 0.5,
-    };
-    assert!(close(at(step, 0, 99), 0.1) && close(at(step, 0, 250), 0.025));
-    let cosine = LrSchedule::Cosine {
-        total_steps: 100,
-        min_lr: 0.01,
-    };
-    assert!(close(at(cosine, 0, 0), 0.1) && close(at(cosine, 0, 50), 0.055));
-    assert!(close(at(cosine, 0, 100), 0.01) && close(at(cosine, 0, 500), 0.01));
-    assert!(
-        close(at(LrSchedule::Constant, 10, 0), 0.01) && close(at(LrSchedule::Constant, 10, 9), 0.1)
-    );
 }
 
 #[test]

@@ -14,7 +14,10 @@ pub struct RolloutEvaluator<G> {
     rollouts: usize,
     rng: SmallRng,
     scratch: Option<G>,
+    /// The rollouts' legal moves.
     buf: Vec<Action>,
+    /// The priors' legal moves (apart, as the rollouts run while the priors are filled).
+    legal: Vec<Action>,
 }
 
 impl<G: Game> RolloutEvaluator<G> {
@@ -25,6 +28,7 @@ impl<G: Game> RolloutEvaluator<G> {
             rng: SmallRng::seed_from_u64(seed),
             scratch: None,
             buf: Vec::new(),
+            legal: Vec::new(),
         }
     }
 
@@ -54,13 +58,10 @@ impl<G: Game> RolloutEvaluator<G> {
 
 impl<G: Game> Evaluator<G> for RolloutEvaluator<G> {
     fn evaluate(&mut self, positions: &[G], priors: &mut [f32], values: &mut [f32]) {
-        let Some(first) = positions.first() else {
-            return;
-        };
-        let a = first.num_actions();
-        for (i, game) in positions.iter().enumerate() {
-            super::uniform_priors(game, &mut priors[i * a..(i + 1) * a], &mut self.buf);
-            values[i] = self.value(game);
-        }
+        let mut legal = std::mem::take(&mut self.legal);
+        super::evaluate_uniform(positions, priors, values, &mut legal, |game| {
+            self.value(game)
+        });
+        self.legal = legal;
     }
 }

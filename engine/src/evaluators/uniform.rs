@@ -18,13 +18,6 @@ impl UniformEvaluator {
 
 impl<G: Game> Evaluator<G> for UniformEvaluator {
     fn evaluate(&mut self, positions: &[G], priors: &mut [f32], values: &mut [f32]) {
-        let Some(first) = positions.first() else {
-            return;
-        };
-        let a = first.num_actions();
-        for (i, game) in positions.iter().enumerate() {
-            super::uniform_priors(game, &mut priors[i * a..(i + 1) * a], &mut self.buf);
-        }
-        values[..positions.len()].fill(0.0);
+        super::evaluate_uniform(positions, priors, values, &mut self.buf, |_| 0.0);
     }
 }

@@ -49,12 +49,16 @@ impl NetSize {
     }
 
     /// Default size for a game, by [`Game::NAME`], chosen to train and play at a useful speed on
-    /// two CPU cores; unknown games get the connect-four size.
+    /// two CPU cores: what self-play's presets train (Go's for boards of 7x7 and up); unknown
+    /// games get the connect-four size.
     pub fn default_for(game_name: &str) -> NetSize {
         match game_name {
-            "tictactoe" => NetSize::new(2, 32),
-            "go" => NetSize::new(6, 64),
-            _ => NetSize::new(5, 64),
+            "tictactoe" => NetSize {
+                value_hidden: 32,
+                ..NetSize::new(2, 32)
+            },
+            "go" => NetSize::new(6, 48),
+            _ => NetSize::new(4, 32),
         }
     }
 }

@@ -6,7 +6,7 @@
 //! - [`layers`]: convolutions as matrix products on channels-last rows;
 //! - [`fused`]: [`InferenceNet`], the eval-mode net with batch norm folded into the convolutions;
 //! - [`evaluator`]: [`NetEvaluator`], the batched, masked, cached [`crate::Evaluator`];
-//! - [`train`]: the loss, optimizers, learning-rate schedules and the [`Trainer`];
+//! - [`train`]: the loss, optimizers and the [`Trainer`];
 //! - [`checkpoint`]: atomic checkpoint directories with checked metadata;
 //! - [`allocator`]: [`tune_allocator`], which keeps the allocator from page-faulting every pass.
 //!
@@ -33,7 +33,7 @@ pub use config::{NetConfig, NetSize};
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
 pub use model::Net;
-pub use train::{Batch, Losses, LrSchedule, OptimizerKind, TrainConfig, Trainer, value_target};
+pub use train::{Batch, Losses, OptimizerKind, TrainConfig, Trainer, value_target};
 
 /// A network error with a one-line message fit for a person: a mismatched or corrupt checkpoint,
 /// a malformed batch, a bad configuration.

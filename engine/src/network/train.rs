@@ -1,4 +1,4 @@
-//! Training: the AlphaZero loss, an optimizer, a learning-rate schedule, one step at a time.
+//! Training: the AlphaZero loss, an optimizer, one step at a time at the rate set from outside.
 //!
 //! Loss = `value_weight` x MSE(value, z) + cross-entropy(policy target, softmax over the legal
 //! moves), with L2 weight decay in the optimizer. Deterministic for a seed: the weights are drawn
@@ -32,30 +32,14 @@ pub enum OptimizerKind {
     },
 }
 
-/// How the learning rate changes with the step number (after the warm-up).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum LrSchedule {
-    /// The base rate throughout.
-    Constant,
-    /// The base rate times `gamma` to the power of `step / every`.
-    Step { every: u64, gamma: f64 },
-    /// Half a cosine from the base rate down to `min_lr` over `total_steps`, then `min_lr`.
-    Cosine { total_steps: u64, min_lr: f64 },
-}
-
 /// Training hyper-parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TrainConfig {
     /// The optimizer.
     pub optimizer: OptimizerKind,
-    /// Base learning rate.
+    /// Learning rate (a schedule sets it from outside: [`Trainer::set_learning_rate`]).
     pub learning_rate: f64,
-    /// Schedule applied to the base rate.
-    pub schedule: LrSchedule,
-    /// Steps of linear warm-up from 0 to the scheduled rate.
-    pub warmup_steps: u64,
     /// L2 penalty (SGD) or decoupled decay rate (AdamW).
     pub weight_decay: f64,
     /// Weight of the value MSE relative to the policy cross-entropy.
@@ -73,8 +57,6 @@ impl Default for TrainConfig {
                 epsilon: 1e-8,
             },
             learning_rate: 2e-3,
-            schedule: LrSchedule::Constant,
-            warmup_steps: 0,
             weight_decay: 1e-4,
             value_weight: 1.0,
             clip_grad_norm: None,
@@ -83,27 +65,6 @@ impl Default for TrainConfig {
 }
 
 impl TrainConfig {
-    /// The learning rate at step `step` (0-based).
-    pub fn learning_rate_at(&self, step: u64) -> f64 {
-        let base = self.learning_rate;
-        let scheduled = match self.schedule {
-            LrSchedule::Constant => base,
-            LrSchedule::Step { every, gamma } => base * gamma.powf((step / every.max(1)) as f64),
-            LrSchedule::Cosine {
-                total_steps,
-                min_lr,
-            } => {
-                let t = (step as f64 / total_steps.max(1) as f64).min(1.0);
-                min_lr + (base - min_lr) * 0.5 * (1.0 + (std::f64::consts::PI * t).cos())
-            }
-        };
-        if step < self.warmup_steps {
-            scheduled * (step + 1) as f64 / self.warmup_steps as f64
-        } else {
-            scheduled
-        }
-    }
-
     /// Checks the values, so a bad configuration fails with a clear message before training.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.learning_rate.is_finite() && self.learning_rate > 0.0) {
@@ -304,7 +265,7 @@ impl Trainer {
             )));
         }
         let grads = GradientsParams::from_grads(total.backward(), &self.net);
-        let lr = self.config.learning_rate_at(self.step);
+        let lr = self.config.learning_rate;
         self.net = self.optim.step(lr, self.net.clone(), grads);
         self.step += 1;
         Ok(losses)
@@ -369,12 +330,11 @@ impl Trainer {
 
     /// The learning rate the next step will use.
     pub fn learning_rate(&self) -> f64 {
-        self.config.learning_rate_at(self.step)
+        self.config.learning_rate
     }
 
-    /// Sets the base learning rate (before the schedule and warm-up) from the next step on;
-    /// the weights and the optimizer's state are kept, so an outer schedule (self-play's, per
-    /// iteration) can drive it.
+    /// Sets the learning rate from the next step on; the weights and the optimizer's state are
+    /// kept, so the schedule (self-play's `[training]` one, per iteration) drives it.
     pub fn set_learning_rate(&mut self, learning_rate: f64) -> Result<(), NetError> {
         let config = TrainConfig {
             learning_rate,

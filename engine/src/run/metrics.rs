@@ -5,8 +5,8 @@
 //! next append cuts it off first. An iteration redone after a resume appends a second record;
 //! readers keep the last one per iteration.
 
-use std::fs::{self, OpenOptions};
-use std::io::{self, Read, Seek, SeekFrom, Write};
+use std::fs;
+use std::io;
 use std::path::{Path, PathBuf};
 
 use crate::atomic;
@@ -158,36 +158,7 @@ fn io_err(path: &Path) -> impl FnOnce(io::Error) -> MetricsError + '_ {
 /// Appends `record` as one line, then flushes and syncs, after cutting off a torn last line.
 pub fn append(path: &Path, record: &IterationMetrics) -> Result<(), MetricsError> {
     let json = serde_json::to_string(record).expect("metrics serialize to JSON");
-    let mut file = OpenOptions::new()
-        .create(true)
-        .read(true)
-        .append(true)
-        .open(path)
-        .map_err(io_err(path))?;
-    cut_torn_line(&mut file).map_err(io_err(path))?;
-    file.write_all(format!("{json}\n").as_bytes())
-        .and_then(|()| file.flush())
-        .and_then(|()| file.sync_all())
-        .map_err(io_err(path))
-}
-
-/// Truncates the file after its last newline when it does not end with one.
-fn cut_torn_line(file: &mut fs::File) -> io::Result<()> {
-    let len = file.metadata()?.len();
-    if len == 0 {
-        return Ok(());
-    }
-    let mut last = [0u8];
-    file.seek(SeekFrom::Start(len - 1))?;
-    file.read_exact(&mut last)?;
-    if last[0] == b'\n' {
-        return Ok(());
-    }
-    let mut bytes = Vec::new();
-    file.seek(SeekFrom::Start(0))?;
-    file.read_to_end(&mut bytes)?;
-    let keep = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-    file.set_len(keep as u64)
+    atomic::append_line(path, format!("{json}\n").as_bytes(), |_| false).map_err(io_err(path))
 }
 
 /// Reads every record, the last one per iteration, sorted by iteration. A torn last line is

@@ -30,16 +30,16 @@ pub use state::{MAX_RECENT_ITERATIONS, RECENT_ITERATIONS, RunState, STATE_FORMAT
 #[derive(Debug, thiserror::Error)]
 pub enum RunDirError {
     /// Creating into a directory that holds other things.
-    #[error("{} is not empty and is not a run directory; choose another --out", .0.display())]
+    #[error("{} is not empty and is not a run directory; choose another one", .0.display())]
     NotEmpty(PathBuf),
     /// Creating a run where one exists.
-    #[error("{} already holds a run; continue it with --resume {}", .0.display(), .0.display())]
+    #[error("{} already holds a run; continue it with `selfplay resume {}`", .0.display(), .0.display())]
     AlreadyARun(PathBuf),
     /// Resuming or reading something that is not a run.
     #[error("{} is not a run directory (it has no state.json)", .0.display())]
     NotARun(PathBuf),
     /// A value given on resuming contradicts the run's configuration.
-    #[error("{}: the run has {key} = {run}, not {requested}; it cannot change on --resume", path.display())]
+    #[error("{}: the run has {key} = {run}, not {requested}; it cannot change on resuming", path.display())]
     Mismatch {
         /// The run directory.
         path: PathBuf,

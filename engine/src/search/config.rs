@@ -6,6 +6,27 @@ use serde::{Deserialize, Serialize};
 
 use super::SearchError;
 
+/// The default of every search constant, declared once: the engine's constructors below,
+/// self-play's presets and the docs read them.
+pub mod defaults {
+    /// UCT's exploration constant.
+    pub const UCT_C: f32 = 2.0;
+    /// PUCT's exploration constant.
+    pub const C_PUCT: f32 = 1.5;
+    /// PUCT's first-play urgency reduction.
+    pub const FPU_REDUCTION: f32 = 0.25;
+    /// Gumbel's actions considered at the root.
+    pub const GUMBEL_CONSIDERED: usize = 16;
+    /// Gumbel's `c_visit`.
+    pub const GUMBEL_C_VISIT: f32 = 50.0;
+    /// Gumbel's `c_scale`.
+    pub const GUMBEL_C_SCALE: f32 = 1.0;
+    /// The share of Dirichlet noise in the root priors.
+    pub const DIRICHLET_WEIGHT: f32 = 0.25;
+    /// Virtual loss per pending visit.
+    pub const VIRTUAL_LOSS: f32 = 1.0;
+}
+
 /// How children are selected (and, for Gumbel, how the root is searched).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Algorithm {
@@ -37,17 +58,17 @@ pub enum Algorithm {
 
 impl Algorithm {
     /// UCT with exploration constant 2 (OpenSpiel's default for value range [-1, 1]).
-    pub const UCT: Algorithm = Algorithm::Uct { c: 2.0 };
+    pub const UCT: Algorithm = Algorithm::Uct { c: defaults::UCT_C };
     /// PUCT with `c_puct = 1.5` and Leela Zero's FPU reduction 0.25.
     pub const PUCT: Algorithm = Algorithm::Puct {
-        c_puct: 1.5,
-        fpu_reduction: 0.25,
+        c_puct: defaults::C_PUCT,
+        fpu_reduction: defaults::FPU_REDUCTION,
     };
     /// Gumbel with the paper's defaults: 16 candidates, `c_visit = 50`, `c_scale = 1`.
     pub const GUMBEL: Algorithm = Algorithm::Gumbel {
-        considered: 16,
-        c_visit: 50.0,
-        c_scale: 1.0,
+        considered: defaults::GUMBEL_CONSIDERED,
+        c_visit: defaults::GUMBEL_C_VISIT,
+        c_scale: defaults::GUMBEL_C_SCALE,
     };
 }
 
@@ -103,7 +124,7 @@ impl Default for Dirichlet {
             total_alpha: 10.0,
             min_alpha: 0.03,
             max_alpha: 1.0,
-            weight: 0.25,
+            weight: defaults::DIRICHLET_WEIGHT,
         }
     }
 }
@@ -148,7 +169,7 @@ impl SearchConfig {
             algorithm,
             budget: Budget::simulations(simulations),
             leaves_per_batch: 1,
-            virtual_loss: 1.0,
+            virtual_loss: defaults::VIRTUAL_LOSS,
             root_noise: false,
             dirichlet: Dirichlet::default(),
             temperature: 0.0,

@@ -37,7 +37,7 @@ use crate::evaluator::Evaluator;
 use crate::game::{Action, Game, Player};
 
 pub use batch::{Leaves, SearchPool};
-pub use config::{Algorithm, Budget, Dirichlet, SearchConfig};
+pub use config::{Algorithm, Budget, Dirichlet, SearchConfig, defaults};
 pub use error::SearchError;
 pub use result::SearchResult;
 pub use tree::Proof;

@@ -108,7 +108,10 @@ fn game_in_file(path: &Path, table: &Table) -> Result<Option<GameKind>, ConfigEr
         message: format!("game.name: {message}"),
     };
     match name.as_str() {
-        Some(text) => text.parse().map(Some).map_err(bad),
+        Some(text) => text
+            .parse()
+            .map(Some)
+            .map_err(|e: rzero_games::UnknownGame| bad(e.to_string())),
         None => Err(bad(format!("expected a string, found {name}"))),
     }
 }

@@ -9,18 +9,20 @@ mod presets;
 mod sections;
 mod validate;
 
+use rzero_engine::network::NetSize;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
 pub use load::resolve;
 pub use overrides::Overrides;
+pub use rzero_games::GameKind;
 pub use sections::{
-    EvaluationSection, GameKind, GameSection, LrSchedule, NetworkSection, Optimizer, ReplaySection,
-    RunSection, SearchKind, SearchSection, SelfPlaySection, TrainingSection,
+    EvaluationSection, GameSection, LrSchedule, Optimizer, ReplaySection, RunSection, SearchKind,
+    SearchSection, SelfPlaySection, TrainingSection,
 };
 
-use crate::hash::fnv1a64;
+use rzero_engine::hash::fnv1a64;
 
 /// The whole configuration of a training run.
 #[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
@@ -33,7 +35,7 @@ pub struct Config {
     /// `[search]`.
     pub search: SearchSection,
     /// `[network]`.
-    pub network: NetworkSection,
+    pub network: NetSize,
     /// `[replay]`.
     pub replay: ReplaySection,
     /// `[training]`.

@@ -11,6 +11,9 @@
 //! - AdamW at 1e-3: forgiving with tiny networks and little tuning.
 //! - Every sample is trained on about 4 times (across symmetries) on average.
 
+use rzero_engine::network::NetSize;
+use rzero_engine::search::defaults;
+
 use super::sections::*;
 use super::{Config, GameKind};
 
@@ -42,27 +45,21 @@ fn base(name: GameKind, size: usize) -> Config {
             simulations: 200,
             cheap_simulations: 50,
             full_search_fraction: 0.25,
-            c_puct: 1.5,
-            fpu_reduction: 0.25,
+            c_puct: f64::from(defaults::C_PUCT),
+            fpu_reduction: f64::from(defaults::FPU_REDUCTION),
             dirichlet_alpha: 1.0,
-            dirichlet_weight: 0.25,
+            dirichlet_weight: f64::from(defaults::DIRICHLET_WEIGHT),
             temperature_plies: 10,
             random_opening_plies: 0,
             fork_fraction: 0.0,
-            gumbel_m: 16,
-            gumbel_c_visit: 50.0,
-            gumbel_c_scale: 1.0,
+            gumbel_m: defaults::GUMBEL_CONSIDERED,
+            gumbel_c_visit: f64::from(defaults::GUMBEL_C_VISIT),
+            gumbel_c_scale: f64::from(defaults::GUMBEL_C_SCALE),
             leaves_per_batch: 8,
-            virtual_loss: 1.0,
+            virtual_loss: f64::from(defaults::VIRTUAL_LOSS),
             solver: false,
         },
-        network: NetworkSection {
-            blocks: 4,
-            channels: 32,
-            policy_channels: 2,
-            value_channels: 1,
-            value_hidden: 64,
-        },
+        network: NetSize::default_for(name.name()),
         replay: ReplaySection {
             window_min: 10_000,
             window_max: 100_000,
@@ -118,12 +115,6 @@ fn tictactoe(size: usize) -> Config {
         leaves_per_batch: 4,
         ..c.search
     };
-    c.network = NetworkSection {
-        blocks: 2,
-        channels: 32,
-        value_hidden: 32,
-        ..c.network
-    };
     c.replay = ReplaySection {
         window_min: 4_000,
         window_max: 20_000,
@@ -166,9 +157,9 @@ fn go(size: usize) -> Config {
     let alpha = 20.0 / cells.max(1) as f64;
     c.search.dirichlet_alpha = (alpha.clamp(0.03, 1.0) * 100.0).round() / 100.0;
     c.search.temperature_plies = cells / 4;
+    // The small boards keep the connect-four tower; 7x7 and up get the engine's Go size.
+    c.network = NetSize::default_for(if large { "go" } else { "connect4" });
     if large {
-        c.network.blocks = 6;
-        c.network.channels = 48;
         c.replay.window_min = 20_000;
         c.replay.window_max = 200_000;
         c.replay.window_growth = 1_000;

@@ -3,52 +3,8 @@
 //! Every struct denies unknown fields so a misspelt key is an error, not a silent default.
 //! Floats are `f64` so the written TOML shows the values as typed (`0.3`, not `0.30000001`).
 
-use std::fmt;
-use std::str::FromStr;
-
+use rzero_games::GameKind;
 use serde::{Deserialize, Serialize};
-
-/// The games `selfplay` can train.
-#[derive(Clone, Copy, PartialEq, Eq, Debug, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "lowercase")]
-pub enum GameKind {
-    /// Tic-tac-toe, 3x3.
-    #[value(name = "tictactoe")]
-    TicTacToe,
-    /// Connect-four, 7 columns x 6 rows.
-    #[value(name = "connect4")]
-    Connect4,
-    /// Go on a square board.
-    Go,
-}
-
-impl GameKind {
-    /// The name used on the command line, in configs and in checkpoints (`Game::NAME`).
-    pub fn name(self) -> &'static str {
-        match self {
-            GameKind::TicTacToe => "tictactoe",
-            GameKind::Connect4 => "connect4",
-            GameKind::Go => "go",
-        }
-    }
-}
-
-impl fmt::Display for GameKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for GameKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, String> {
-        [GameKind::TicTacToe, GameKind::Connect4, GameKind::Go]
-            .into_iter()
-            .find(|g| g.name() == s)
-            .ok_or_else(|| format!("unknown game `{s}`, expected tictactoe, connect4 or go"))
-    }
-}
 
 /// `[game]`: which game and variant.
 #[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
@@ -130,22 +86,6 @@ pub struct SearchSection {
     /// values and Q-values that become targets are exact near the end of a game.
     #[serde(default)]
     pub solver: bool,
-}
-
-/// `[network]`: the residual policy/value network.
-#[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NetworkSection {
-    /// Residual blocks in the trunk.
-    pub blocks: usize,
-    /// Convolution channels of the trunk.
-    pub channels: usize,
-    /// Channels of the policy head's 1x1 convolution.
-    pub policy_channels: usize,
-    /// Channels of the value head's 1x1 convolution.
-    pub value_channels: usize,
-    /// Width of the value head's hidden fully connected layer.
-    pub value_hidden: usize,
 }
 
 /// `[replay]`: the window of recent samples that training draws from.

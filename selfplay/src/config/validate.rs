@@ -1,5 +1,6 @@
 //! The rules every configuration value must follow, each failure naming its dotted key.
 
+use rzero_engine::network::NetSize;
 use std::fmt;
 
 use rzero_games::go::{MAX_SIZE, MIN_SIZE};
@@ -132,7 +133,7 @@ fn search(s: &SearchSection) -> Result<(), Invalid> {
     non_negative("search.virtual_loss", s.virtual_loss)
 }
 
-fn network(n: &NetworkSection) -> Result<(), Invalid> {
+fn network(n: &NetSize) -> Result<(), Invalid> {
     at_least("network.blocks", n.blocks, 1)?;
     at_least("network.channels", n.channels, 1)?;
     at_least("network.policy_channels", n.policy_channels, 1)?;

@@ -12,7 +12,7 @@ use rzero_engine::{Game, Shape, atomic};
 use serde::{Deserialize, Serialize};
 
 use super::Sample;
-use crate::hash::fnv1a64;
+use rzero_engine::hash::fnv1a64;
 
 /// Version of the chunk layout.
 pub const CHUNK_FORMAT: u32 = 1;

@@ -10,11 +10,12 @@ use rand::Rng;
 use rzero_engine::Game;
 use rzero_engine::run::metrics::{self, IterationMetrics};
 use rzero_games::tictactoe::TicTacToe;
-use rzero_selfplay::driver::{self, Budget, IterationContext, Session, Step};
+use rzero_selfplay::budget::Budget;
 use rzero_selfplay::progress::Progress;
 use rzero_selfplay::rundir;
 use rzero_selfplay::seed::Stream;
-use rzero_selfplay::training_loop::{IterationReport, TrainError};
+use rzero_selfplay::step::{IterationContext, IterationReport, Step, TrainError};
+use rzero_selfplay::training_loop::{self, Session};
 use rzero_selfplay::{Config, GameKind, Overrides};
 
 /// Plays random games as "self-play" and reports made-up losses.
@@ -33,7 +34,7 @@ impl<G: Game> Step<G> for FakeStep {
         ctx: &mut IterationContext<'_, G>,
     ) -> Result<IterationReport, TrainError> {
         if self.fail_at == Some(ctx.iteration) {
-            return Err(TrainError::Network("fake failure".into()));
+            return Err(TrainError::StoredTwice(ctx.iteration));
         }
         self.windows.push((ctx.iteration, ctx.window.len()));
         self.previous.push(ctx.previous_samples);
@@ -65,7 +66,7 @@ impl<G: Game> Step<G> for FakeStep {
     fn save_checkpoint(&self, dir: &Path) -> Result<(), TrainError> {
         fs::write(dir.join("model.txt"), "weights").map_err(|e| TrainError::Checkpoint {
             path: dir.to_owned(),
-            message: e.to_string(),
+            source: rzero_engine::network::NetError(e.to_string()),
         })
     }
 }
@@ -79,7 +80,7 @@ fn config(iterations: u64) -> Config {
 
 fn drive(session: &mut Session, step: &mut FakeStep) -> Result<u64, rzero_selfplay::Error> {
     let mut progress = Progress::new(Budget::new(session.config.run.iterations, 0.0), false);
-    driver::drive(&TicTacToe::default(), session, step, &mut progress)
+    training_loop::drive(&TicTacToe::default(), session, step, &mut progress)
 }
 
 fn resume(dir: &Path, iterations: u64) -> Session {

@@ -1,4 +1,5 @@
-//! FNV-1a, 64 bits: a tiny, stable, dependency-free hash for config identity and chunk checksums.
+//! FNV-1a, 64 bits: a tiny, stable, dependency-free hash for configuration identity, chunk and
+//! weight checksums: the one hash of the workspace.
 //!
 //! Not cryptographic; it only has to notice accidental change (a different config, a torn file).
 
