@@ -8,7 +8,7 @@
 //!   run on the CPU by `cpu` (weights packed once, buffers reused) with the vector kernels of
 //!   `kernels` and the Winograd 3x3 convolutions of `winograd`;
 //! - [`evaluator`]: [`NetEvaluator`], the batched, masked, cached [`crate::Evaluator`];
-//! - [`train`]: the loss, optimizers, learning-rate schedules and the [`Trainer`];
+//! - [`train`]: the loss, optimizers and the [`Trainer`];
 //! - [`checkpoint`]: atomic checkpoint directories with checked metadata;
 //! - [`allocator`]: [`tune_allocator`], which keeps the allocator from page-faulting every pass.
 //!
@@ -45,4 +45,4 @@ pub use error::NetError;
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
 pub use model::Net;
-pub use train::{Batch, Losses, LrSchedule, OptimizerKind, TrainConfig, Trainer, value_target};
+pub use train::{Batch, Losses, OptimizerKind, TrainConfig, Trainer, value_target};
