@@ -10,9 +10,9 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::{Go, GoConfig};
 use rzero_games::tictactoe::TicTacToe;
 
+use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
+use crate::formats::sgf::{GoGame, write_go};
 use crate::players::solver::Connect4Solver;
-use crate::records::{EndReason, GameRecord, Outcome, Side};
-use crate::sgf::{GoGame, write_go};
 
 /// A game the arena can play, with what matches need beyond the [`Game`] trait.
 pub trait ArenaGame: Game {

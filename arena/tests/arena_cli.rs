@@ -4,8 +4,8 @@
 
 mod support;
 
+use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::matches::{read_records, run_match};
-use rzero_arena::ratings::ratings_table;
 use rzero_games::tictactoe::TicTacToe;
 use support::{arena, checkpoint, fake_run, match_options, play, stderr, stdout};
 

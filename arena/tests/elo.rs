@@ -5,7 +5,7 @@ mod common;
 use common::{laskos, pair};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
-use rzero_arena::elo::{EloError, EloOptions, expected_score, fit_ratings};
+use rzero_arena::statistics::elo::{EloError, EloOptions, expected_score, fit_ratings};
 
 /// Elo per natural logit.
 const K: f64 = 400.0 / std::f64::consts::LN_10;
@@ -217,7 +217,7 @@ fn bad_input_is_an_error() {
     for (got, want) in cases {
         assert_eq!(got.unwrap_err(), want);
     }
-    let bad_csv = rzero_arena::elo::parse_pairwise_csv("a,b,1,2\n").unwrap_err();
+    let bad_csv = rzero_arena::statistics::elo::parse_pairwise_csv("a,b,1,2\n").unwrap_err();
     assert!(
         matches!(bad_csv, EloError::Csv { line: 1, .. }),
         "{bad_csv}"

@@ -4,8 +4,8 @@
 
 mod support;
 
+use rzero_arena::formats::records::EndReason;
 use rzero_arena::matches::run_match;
-use rzero_arena::records::EndReason;
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig};
 use rzero_games::tictactoe::TicTacToe;

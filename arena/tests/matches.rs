@@ -5,9 +5,9 @@ mod support;
 
 use std::collections::BTreeSet;
 
+use rzero_arena::formats::records::{EndReason, GameRecord, Outcome, Side};
 use rzero_arena::matches::{MatchReport, SprtOptions, run_match};
-use rzero_arena::records::{EndReason, GameRecord, Outcome, Side};
-use rzero_arena::sprt::SprtStatus;
+use rzero_arena::statistics::sprt::SprtStatus;
 use rzero_engine::Game;
 use rzero_games::connect4::Connect4;
 use rzero_games::tictactoe::TicTacToe;

@@ -3,11 +3,11 @@
 use std::io::Write;
 use std::path::Path;
 
-use rzero_arena::elo::{EloOptions, fit_ratings};
-use rzero_arena::records::{
+use rzero_arena::formats::records::{
     EndReason, GameRecord, Outcome, RecordError, Side, append, completed_indices, pairwise,
     read_all, read_merged,
 };
+use rzero_arena::statistics::elo::{EloOptions, fit_ratings};
 
 /// Game `index` of match `m`: `a` against `b`, `a` moving first in even games.
 fn record(m: &str, index: u64, a: &str, b: &str, outcome: Outcome) -> GameRecord {

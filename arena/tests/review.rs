@@ -3,10 +3,10 @@
 //! elsewhere hands the win to an opponent with three of its own. The split by opening rests on
 //! the same facts: the edge reply loses, the corner reply draws.
 
-use rzero_arena::records::{EndReason, GameRecord, Outcome, Side};
-use rzero_arena::review::{
+use rzero_arena::analysis::review::{
     OpeningSplit, PlayerReview, report, review_records, split_records, split_report,
 };
+use rzero_arena::formats::records::{EndReason, GameRecord, Outcome, Side};
 use rzero_games::connect4::Outcome as Class;
 
 /// `x` (player a) moving first against `o`: `moves` (the first `opening` of them forced) ending

@@ -1,6 +1,6 @@
 //! SGF output checked against the SGF FF[4] point and escaping rules.
 
-use rzero_arena::sgf::{GoGame, SgfError, sgf_point, write_go};
+use rzero_arena::formats::sgf::{GoGame, SgfError, sgf_point, write_go};
 
 fn moves(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()

@@ -2,8 +2,8 @@
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
-use rzero_arena::elo::expected_score;
-use rzero_arena::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtError, SprtStatus};
+use rzero_arena::statistics::elo::expected_score;
+use rzero_arena::statistics::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtError, SprtStatus};
 
 /// 400 log10(3): the Elo difference of a 75% expected score.
 fn elo_75() -> f64 {

@@ -2,8 +2,8 @@
 
 mod common;
 
-use rzero_arena::elo::{EloOptions, fit_ratings};
-use rzero_arena::table::render;
+use rzero_arena::formats::table::render;
+use rzero_arena::statistics::elo::{EloOptions, fit_ratings};
 
 #[test]
 fn laskos_table_lists_players_strongest_first() {

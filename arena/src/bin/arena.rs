@@ -13,17 +13,17 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use rzero_arena::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use rzero_arena::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use rzero_arena::analysis::curve::{CurveOptions, run_curve, table};
+use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
+use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
 use rzero_arena::cli::{fail, parse_or_exit};
-use rzero_arena::curve::{CurveOptions, run_curve, table};
+use rzero_arena::formats::ratings::ratings_table;
+use rzero_arena::formats::records::{GameRecord, read_merged};
 use rzero_arena::games::ArenaGame;
 use rzero_arena::games::GameChoice;
-use rzero_arena::ladder::{LadderOptions, run_ladder};
+use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
-use rzero_arena::ratings::ratings_table;
-use rzero_arena::records::{GameRecord, read_merged};
-use rzero_arena::review::{report, review_records, split_records, split_report};
-use rzero_arena::schedule::{Format, pairings};
 use rzero_arena::spec::parse_all;
 
 /// Default games per pairing, and the default cap of an SPRT match.

@@ -14,7 +14,7 @@ use rzero_engine::{Action, Game};
 
 use super::protocol::{Reply, color_name, parse_reply};
 use crate::games::ArenaGame;
-use crate::players::{Contestant, Failure, Turn};
+use crate::players::contestant::{Contestant, Failure, Turn};
 
 /// Deadline of commands other than move generation.
 const COMMAND_TIMEOUT: Duration = Duration::from_secs(30);

@@ -2,9 +2,16 @@
 //! results file at once, an interrupted match resumed where it stopped, optionally stopped
 //! early by an SPRT.
 //!
+//! - [`schedule`]: which games a match has: pairings, colours, openings, game numbers;
+//! - [`openings`]: random openings, the same for both games of a pair;
+//! - [`runner`]: one game between two contestants;
 //! - [`worker`]: the threads that play;
 //! - [`stopping`]: the SPRT settings and its running state.
 
+pub mod openings;
+pub mod options;
+pub mod runner;
+pub mod schedule;
 pub mod stopping;
 pub mod worker;
 
@@ -17,36 +24,14 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rzero_engine::Game;
 use rzero_engine::network::checkpoint::fnv1a;
 
+use crate::formats::records::{self, GameRecord, completed_indices};
 use crate::games::ArenaGame;
+use crate::matches::schedule::{Job, jobs};
 use crate::players::build;
-use crate::records::{self, GameRecord, completed_indices};
-use crate::schedule::{Job, jobs};
 use crate::spec::{Kind, PlayerSpec};
+pub use options::MatchOptions;
 pub use stopping::{SprtOptions, SprtReport, SprtState};
 use worker::{Context, Finished, Gate, work};
-
-/// Everything that defines a match.
-#[derive(Clone, Debug)]
-pub struct MatchOptions {
-    /// The players.
-    pub players: Vec<PlayerSpec>,
-    /// Who plays whom (indices into `players`).
-    pub pairings: Vec<(usize, usize)>,
-    /// Games per pairing (the cap, with an SPRT).
-    pub games: u64,
-    /// Random plies opening each pair of games.
-    pub openings: usize,
-    /// Games played at once.
-    pub concurrency: usize,
-    /// Stop early when this test decides (two players only).
-    pub sprt: Option<SprtOptions>,
-    /// The results file (JSON lines), appended to.
-    pub out: PathBuf,
-    /// Seed of the openings.
-    pub seed: u64,
-    /// Show a progress bar on stderr (when it is a terminal).
-    pub progress: bool,
-}
 
 /// What a match did.
 #[derive(Clone, Debug)]
@@ -65,7 +50,7 @@ pub struct MatchReport {
 
 /// Plays the match from `start` and returns what happened; errors are one line.
 pub fn run_match<G: ArenaGame>(start: &G, options: &MatchOptions) -> Result<MatchReport, String> {
-    check(options)?;
+    options.check()?;
     for (i, spec) in options.players.iter().enumerate() {
         if !options.players[..i].contains(spec) && !matches!(spec.kind, Kind::Human) {
             build(spec, start)?;
@@ -106,27 +91,6 @@ pub fn run_match<G: ArenaGame>(start: &G, options: &MatchOptions) -> Result<Matc
         sprt: sprt.map(|s| s.report()),
         records: read_records(&options.out)?,
     })
-}
-
-fn check(options: &MatchOptions) -> Result<(), String> {
-    let n = options.players.len();
-    if n < 2 {
-        return Err("a match needs at least two players".into());
-    }
-    if options.pairings.is_empty() {
-        return Err("the match has no pairings".into());
-    }
-    if options.concurrency == 0 {
-        return Err("--concurrency must be at least 1".into());
-    }
-    let human = options.players.iter().any(|p| p.kind == Kind::Human);
-    if human && options.concurrency > 1 {
-        return Err("a match with a human player needs --concurrency 1".into());
-    }
-    if options.sprt.is_some() && n != 2 {
-        return Err("--sprt tests the first player against the second: give exactly two".into());
-    }
-    Ok(())
 }
 
 /// A stable id of the match from what defines its games (not from the number of games, so a

@@ -3,9 +3,9 @@
 
 use std::collections::HashMap;
 
-use crate::records::GameRecord;
-use crate::schedule::pair_of;
-use crate::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtStatus};
+use crate::formats::records::GameRecord;
+use crate::matches::schedule::pair_of;
+use crate::statistics::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtStatus};
 
 /// The test asked for.
 #[derive(Clone, Copy, Debug, PartialEq)]

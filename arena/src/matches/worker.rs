@@ -9,13 +9,13 @@ use std::sync::{Condvar, Mutex, MutexGuard};
 
 use rzero_engine::{Player, Status};
 
-use super::MatchOptions;
+use super::options::MatchOptions;
+use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
 use crate::games::ArenaGame;
-use crate::openings::random_opening;
+use crate::matches::openings::random_opening;
+use crate::matches::runner::{Ending, Loss, Played, play_game};
+use crate::matches::schedule::{Job, mix};
 use crate::players::{Contestant, build};
-use crate::records::{EndReason, GameRecord, Outcome, Side};
-use crate::runner::{Ending, Loss, Played, play_game};
-use crate::schedule::{Job, mix};
 
 /// A game the worker finished: its record and, for games that have one, its SGF.
 pub struct Finished {

@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests.
 
 use rzero_arena::PairResult;
-use rzero_arena::elo::parse_pairwise_csv;
+use rzero_arena::statistics::elo::parse_pairwise_csv;
 
 /// The Laskos three-engine results (ground truth in data/elo; see its header comments).
 pub fn laskos() -> Vec<PairResult> {

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use rzero_arena::matches::MatchOptions;
-use rzero_arena::schedule::{Format, pairings};
+use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::spec::parse_all;
 use rzero_engine::Game;
 use rzero_engine::network::{NetConfig, TrainConfig, Trainer};

@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use rzero_engine::{Action, Game, Player, Status};
 
-use crate::players::{Contestant, Failure, Turn};
+use crate::players::contestant::{Contestant, Failure, Turn};
 
 /// Why a player lost before the rules ended the game.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -14,7 +14,7 @@
 //! While `v = 0` (fewer than two distinct results) the LLR is 0: the data say nothing about the
 //! spread yet, so a run of identical results never stops the test on its own.
 
-use crate::elo::expected_score;
+use crate::statistics::elo::expected_score;
 
 /// Default `alpha` and `beta`.
 pub const DEFAULT_ERROR_RATE: f64 = 0.05;

@@ -16,7 +16,7 @@ const ATTEMPTS: u64 = 100;
 pub fn random_opening<G: ArenaGame>(start: &G, plies: usize, seed: u64) -> Vec<Action> {
     let mut best = Vec::new();
     for attempt in 0..ATTEMPTS {
-        let mut rng = SmallRng::seed_from_u64(crate::schedule::mix(seed, attempt));
+        let mut rng = SmallRng::seed_from_u64(crate::matches::schedule::mix(seed, attempt));
         let line = random_line(start, plies, &mut rng, |game, a| game.opening_move_ok(a));
         if line.len() == plies {
             return line;

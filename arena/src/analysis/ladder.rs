@@ -13,10 +13,10 @@ use rzero_selfplay::metrics::IterationMetrics;
 use rzero_selfplay::plot::plot_records;
 use rzero_selfplay::rundir::RunDir;
 
-use crate::checkpoints::{self, Checkpoint, every_nth};
+use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
+use crate::formats::ratings::{rate, ratings_table};
 use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
-use crate::ratings::{rate, ratings_table};
 use crate::spec::{PlayerSpec, parse_all};
 
 /// What to run.

@@ -14,8 +14,8 @@ use rzero_selfplay::plot::line_chart;
 use rzero_selfplay::progress;
 use rzero_selfplay::rundir::RunDir;
 
-use crate::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
-use crate::checkpoints::{self, Checkpoint, every_nth};
+use crate::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
 use crate::games::ArenaGame;
 use crate::spec::{PlayerSpec, SpecError};
 

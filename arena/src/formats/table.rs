@@ -1,6 +1,6 @@
 //! The ratings as a plain-text table, strongest first.
 
-use crate::elo::Ratings;
+use crate::statistics::elo::Ratings;
 
 const HEADER: [&str; 8] = [
     "Rank", "Player", "Elo", "+-95%", "Games", "Score", "W/D/L", "LOS",

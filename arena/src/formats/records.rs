@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::elo::PairResult;
+use crate::statistics::elo::PairResult;
 
 /// One of the two players of a game, in the order they are listed in the record.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -298,7 +298,7 @@ fn read_file(path: &Path) -> Result<(Vec<GameRecord>, bool), RecordError> {
     Ok((records, truncated))
 }
 
-/// Tallies the records into per-pair results for [`crate::elo::fit_ratings`], players named by
+/// Tallies the records into per-pair results for [`crate::statistics::elo::fit_ratings`], players named by
 /// their specs. Games of a player against itself say nothing about ratings and are left out.
 pub fn pairwise(records: &[GameRecord]) -> Result<Vec<PairResult>, RecordError> {
     let mut index: HashMap<(&str, &str), usize> = HashMap::new();

@@ -10,6 +10,7 @@
 
 mod by_opening;
 mod judge;
+mod replay;
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -20,10 +21,11 @@ use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::progress;
 use statrs::statistics::{Data, Median};
 
-use crate::records::{GameRecord, Side};
+use crate::formats::records::{GameRecord, Side};
 
 pub use by_opening::{OpeningSplit, split_report};
 pub use judge::Judged;
+use replay::{mover, name, parse_move, replay};
 
 /// A move that gave up a win or a draw.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -50,47 +52,6 @@ struct GameReview {
     /// Judged moves per side (A, B).
     judged: [usize; 2],
     mistakes: Vec<Mistake>,
-}
-
-/// The mover of the 0-based `ply` of `record`.
-fn mover(record: &GameRecord, ply: usize) -> Side {
-    match (record.first_mover, ply % 2) {
-        (first, 0) => first,
-        (Side::A, _) => Side::B,
-        (Side::B, _) => Side::A,
-    }
-}
-
-fn name(record: &GameRecord, side: Side) -> &str {
-    match side {
-        Side::A => &record.player_a,
-        Side::B => &record.player_b,
-    }
-}
-
-/// The action of the 0-based `ply` of `record` in `game`, the position before it.
-fn parse_move<G: Game>(game: &G, record: &GameRecord, ply: usize) -> Result<Action, String> {
-    let (id, index, text) = (&record.match_id, record.game_index, &record.moves[ply]);
-    let where_ = format!("{id} game {index} ply {}", ply + 1);
-    if game.status().is_over() {
-        return Err(format!("{where_}: move after the end of the game"));
-    }
-    let action = game
-        .parse_action(text)
-        .map_err(|e| format!("{where_}: {e}"))?;
-    match game.is_legal(action) {
-        true => Ok(action),
-        false => Err(format!("{where_}: illegal move {text}")),
-    }
-}
-
-/// The position after the first `plies` moves of `record`.
-fn replay<G: Game + Default>(record: &GameRecord, plies: usize) -> Result<G, String> {
-    let mut game = G::default();
-    for ply in 0..plies.min(record.moves.len()) {
-        game.play(parse_move(&game, record, ply)?);
-    }
-    Ok(game)
 }
 
 /// Judges the players' moves of `record` from the 0-based ply `from_ply` on.

@@ -14,9 +14,9 @@
 use std::collections::HashMap;
 use std::f64::consts::LN_10;
 
-use crate::linalg::Matrix;
-use crate::mle::{Pairing, maximize, mle_exists};
-use crate::normal::normal_cdf;
+use crate::statistics::linalg::Matrix;
+use crate::statistics::mle::{Pairing, maximize, mle_exists};
+use crate::statistics::normal::normal_cdf;
 
 /// Elo points per natural-logit unit: `400 / ln 10`.
 const ELO_PER_LOGIT: f64 = 400.0 / LN_10;

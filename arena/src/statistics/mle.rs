@@ -3,7 +3,7 @@
 //! Ratings here are in natural units: `P(a scores against b) = sigmoid(x_a - x_b)`. A draw is half
 //! a win and half a loss, so a result is just `score` points out of `games`.
 
-use crate::linalg::{Matrix, inverse_spd, solve_spd};
+use crate::statistics::linalg::{Matrix, inverse_spd, solve_spd};
 
 /// Games between two players, aggregated: `score_a` points for `a` out of `games`.
 #[derive(Clone, Copy, Debug)]

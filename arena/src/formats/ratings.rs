@@ -6,9 +6,9 @@
 
 use std::collections::HashMap;
 
-use crate::elo::{EloOptions, Ratings, fit_ratings};
-use crate::records::{GameRecord, pairwise};
-use crate::table::render;
+use crate::formats::records::{GameRecord, pairwise};
+use crate::formats::table::render;
+use crate::statistics::elo::{EloOptions, Ratings, fit_ratings};
 
 /// `records` in canonical order: by match (first appearance), then by game index.
 pub fn canonical_order(records: &[GameRecord]) -> Vec<&GameRecord> {

@@ -8,8 +8,9 @@ use rayon::prelude::*;
 use rzero_games::connect4::Outcome;
 use rzero_selfplay::progress;
 
-use super::{Judged, mover, name, replay};
-use crate::records::{GameRecord, Side};
+use super::judge::Judged;
+use super::replay::{mover, name, replay};
+use crate::formats::records::{GameRecord, Side};
 
 /// One player's games and points after openings of each class.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -1,0 +1,13 @@
+//! What the arena measures of players and self-play runs.
+//!
+//! - [`checkpoints`]: the checkpoints of a run, as the ladder and the curve choose them;
+//! - [`accuracy`]: the share of optimal moves on solved positions; [`curve`]: that share for a
+//!   run's checkpoints against training core-hours;
+//! - [`ladder`]: every checkpoint of a run rated against neighbours and references;
+//! - [`review`]: the mistakes in played games, judged by a perfect player.
+
+pub mod accuracy;
+pub mod checkpoints;
+pub mod curve;
+pub mod ladder;
+pub mod review;

@@ -1,0 +1,55 @@
+//! What defines a match, and the rules its settings must keep.
+
+use std::path::PathBuf;
+
+use super::stopping::SprtOptions;
+use crate::spec::{Kind, PlayerSpec};
+
+/// Everything that defines a match.
+#[derive(Clone, Debug)]
+pub struct MatchOptions {
+    /// The players.
+    pub players: Vec<PlayerSpec>,
+    /// Who plays whom (indices into `players`).
+    pub pairings: Vec<(usize, usize)>,
+    /// Games per pairing (the cap, with an SPRT).
+    pub games: u64,
+    /// Random plies opening each pair of games.
+    pub openings: usize,
+    /// Games played at once.
+    pub concurrency: usize,
+    /// Stop early when this test decides (two players only).
+    pub sprt: Option<SprtOptions>,
+    /// The results file (JSON lines), appended to.
+    pub out: PathBuf,
+    /// Seed of the openings.
+    pub seed: u64,
+    /// Show a progress bar on stderr (when it is a terminal).
+    pub progress: bool,
+}
+
+impl MatchOptions {
+    /// Why these settings cannot make a match, if they cannot.
+    pub fn check(&self) -> Result<(), String> {
+        let n = self.players.len();
+        if n < 2 {
+            return Err("a match needs at least two players".into());
+        }
+        if self.pairings.is_empty() {
+            return Err("the match has no pairings".into());
+        }
+        if self.concurrency == 0 {
+            return Err("--concurrency must be at least 1".into());
+        }
+        let human = self.players.iter().any(|p| p.kind == Kind::Human);
+        if human && self.concurrency > 1 {
+            return Err("a match with a human player needs --concurrency 1".into());
+        }
+        if self.sprt.is_some() && n != 2 {
+            return Err(
+                "--sprt tests the first player against the second: give exactly two".into(),
+            );
+        }
+        Ok(())
+    }
+}
