@@ -1,19 +1,9 @@
 //! Networks shipped inside the binaries, and the default opponent of `play`.
 //!
-//! Each model's directory also holds its training config, metrics and model card. To add one: copy its checkpoint directory
-//! (`meta.json` and `model.safetensors`) to `arena/models/NAME/` and add an entry to [`MODELS`],
-//! strongest first for its game:
-//!
-//! ```text
-//! ShippedModel {
-//!     game: "connect4",
-//!     size: 7,
-//!     name: "NAME",
-//!     meta: include_bytes!("../models/NAME/meta.json"),
-//!     weights: include_bytes!("../models/NAME/model.safetensors"),
-//!     options: "sims=400",
-//! },
-//! ```
+//! Each model's directory also holds its training config, metrics and model card. To add one:
+//! copy its checkpoint directory (`meta.json` and `model.safetensors`) to `arena/models/NAME/`
+//! and add `shipped!("GAME", BOARD_SIZE, "NAME", "AZ_OPTIONS")` to [`MODELS`], strongest first
+//! for its game.
 //!
 //! At run time the files are unpacked once into the temporary directory and loaded like any
 //! checkpoint, with the same game and weight-hash checks.
@@ -41,34 +31,27 @@ pub struct ShippedModel {
     pub options: &'static str,
 }
 
+/// The model whose checkpoint is `arena/models/$dir/`, compiled in.
+macro_rules! shipped {
+    ($game:literal, $size:literal, $dir:literal, $options:literal) => {
+        ShippedModel {
+            game: $game,
+            size: $size,
+            name: $dir,
+            meta: include_bytes!(concat!("../models/", $dir, "/meta.json")),
+            weights: include_bytes!(concat!("../models/", $dir, "/model.safetensors")),
+            options: $options,
+        }
+    };
+}
+
 /// The shipped models, strongest first within each game.
 pub const MODELS: &[ShippedModel] = &[
-    ShippedModel {
-        game: "tictactoe",
-        size: 3,
-        name: "tictactoe",
-        meta: include_bytes!("../models/tictactoe/meta.json"),
-        weights: include_bytes!("../models/tictactoe/model.safetensors"),
-        options: "sims=400",
-    },
-    ShippedModel {
-        game: "connect4",
-        size: 7,
-        name: "connect4",
-        meta: include_bytes!("../models/connect4/meta.json"),
-        weights: include_bytes!("../models/connect4/model.safetensors"),
-        // c4l. Averaging over the mirror: c4g scored 98.0% instead of 90.5% with it against 10x
-        // UCT at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
-        options: "sims=10000,sym=average",
-    },
-    ShippedModel {
-        game: "go",
-        size: 7,
-        name: "go7",
-        meta: include_bytes!("../models/go7/meta.json"),
-        weights: include_bytes!("../models/go7/model.safetensors"),
-        options: "sims=3200",
-    },
+    shipped!("tictactoe", 3, "tictactoe", "sims=400"),
+    // c4l. Averaging over the mirror: c4g scored 98.0% instead of 90.5% with it against 10x UCT
+    // at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
+    shipped!("connect4", 7, "connect4", "sims=10000,sym=average"),
+    shipped!("go", 7, "go7", "sims=3200"),
 ];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no

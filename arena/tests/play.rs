@@ -3,7 +3,7 @@
 
 mod support;
 
-use support::{play, stderr, stdout};
+use support::{assert_contains, play, stderr, stdout};
 
 /// The person's lines: a bad move, a hint, an undo, then every column in turn until the game
 /// ends (full columns are refused and the next line tried), then `quit`.
@@ -22,19 +22,18 @@ fn a_whole_connect4_game_through_a_pipe() {
     let result = play(&args, &script());
     let text = stdout(&result);
     assert!(result.status.success(), "{}", stderr(&result));
-    assert!(
-        text.contains("your move> 9\ncolumn 9 is out of range 1-7"),
-        "{text}"
-    );
-    assert!(text.contains("your move> hint\nhint: "), "{text}");
-    assert!(text.contains("took back 2 moves"), "{text}");
-    assert!(text.contains("rzero (O) plays "), "{text}");
-    assert!(text.contains("rzero to win: "), "{text}");
-    assert!(text.contains("top moves: "), "{text}");
-    assert!(text.contains("game over: you "), "the game ends: {text}");
-    assert!(
-        text.contains("the game is over: type new, undo or quit"),
-        "{text}"
+    assert_contains(
+        &text,
+        &[
+            "your move> 9\ncolumn 9 is out of range 1-7",
+            "your move> hint\nhint: ",
+            "took back 2 moves",
+            "rzero (O) plays ",
+            "rzero to win: ",
+            "top moves: ",
+            "game over: you ",
+            "the game is over: type new, undo or quit",
+        ],
     );
     assert!(text.trim_end().ends_with("quit"), "{text}");
     // Seeded: the same input gives the same transcript.
@@ -57,13 +56,15 @@ fn new_swap_and_end_of_input() {
     assert!(result.status.success(), "{}", stderr(&result));
     // Playing second: the engine opens, then after swap it answers as O.
     assert!(text.starts_with("moves in the game's notation"), "{text}");
-    assert!(text.contains("new game: you play second (O)\n"), "{text}");
-    assert!(text.contains("rzero (X) plays "), "{text}");
-    assert!(text.contains("you now play first (X)"), "{text}");
-    assert!(text.contains("rzero (O) plays "), "{text}");
-    assert!(
-        text.contains("your move> help\nmoves in the game's notation"),
-        "{text}"
+    assert_contains(
+        &text,
+        &[
+            "new game: you play second (O)\n",
+            "rzero (X) plays ",
+            "you now play first (X)",
+            "rzero (O) plays ",
+            "your move> help\nmoves in the game's notation",
+        ],
     );
     assert!(
         text.ends_with("your move> \n"),
