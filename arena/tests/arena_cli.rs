@@ -7,7 +7,7 @@ mod support;
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::matches::{read_records, run_match};
 use rzero_games::tictactoe::TicTacToe;
-use support::{arena, checkpoint, fake_run, match_options, play, stderr, stdout};
+use support::{arena, assert_contains, checkpoint, fake_run, match_options, play, stderr, stdout};
 
 /// The table part of `arena`'s output: everything after the `match ...` line.
 fn table_of(text: &str) -> String {
@@ -160,10 +160,15 @@ fn ladder_rates_checkpoints_and_charts_them() {
     let result = arena(&args);
     let text = stdout(&result);
     assert!(result.status.success(), "{}", stderr(&result));
-    assert!(text.contains("ladder: 10 games played"), "{text}");
-    assert!(text.contains("iter-000000:sims=8 (fixed at 0)"), "{text}");
-    assert!(text.contains("iter-000010:sims=8"), "{text}");
-    assert!(text.contains("iter-000015:sims=8"), "{text}");
+    assert_contains(
+        &text,
+        &[
+            "ladder: 10 games played",
+            "iter-000000:sims=8 (fixed at 0)",
+            "iter-000010:sims=8",
+            "iter-000015:sims=8",
+        ],
+    );
     assert!(!text.contains("iter-000005"), "{text}");
     assert!(run.join("plots/ladder/strength.png").is_file(), "{text}");
     assert!(run.join("ladder.jsonl").is_file());
@@ -339,7 +344,6 @@ fn assert_one_line_error(result: &std::process::Output, program: &str, want: &st
 fn accuracy_scores_players_on_solved_positions() {
     let result = arena(&[
         "accuracy",
-        "--game",
         "tictactoe",
         "--players",
         "solver",
@@ -359,15 +363,7 @@ fn accuracy_scores_players_on_solved_positions() {
     );
     // Pons' first positions of two sets: the solver keeps every outcome, random does not.
     let sets = "Test_L3_R1,Test_L2_R1";
-    let args = [
-        "accuracy",
-        "--game",
-        "connect4",
-        "--sets",
-        sets,
-        "--positions",
-        "40",
-    ];
+    let args = ["accuracy", "connect4", "--sets", sets, "--positions", "40"];
     let result = arena(&[&args[..], &["--players", "solver", "random"]].concat());
     assert!(result.status.success(), "{}", stderr(&result));
     let text = stdout(&result);
@@ -378,21 +374,15 @@ fn accuracy_scores_players_on_solved_positions() {
     );
     assert!(text.contains("Test_L2_R1 (Middle-Easy)"), "{text}");
     for (args, needle) in [
-        (vec!["--game", "go"], "tictactoe or connect4, not go"),
+        (vec!["go"], "unrecognized subcommand 'go'"),
         (
-            vec!["--game", "connect4", "--sets", "Test_X"],
-            "cannot read",
+            vec!["tictactoe", "--sets", "Test_L3_R1"],
+            "unexpected argument '--sets'",
         ),
+        (vec!["connect4", "--sets", "Test_X"], "cannot read"),
     ] {
-        let result = arena(&[&["accuracy", "--players", "random"], &args[..]].concat());
-        assert!(!result.status.success());
-        assert!(stderr(&result).trim().ends_with(needle) || stderr(&result).contains(needle));
-        assert_eq!(
-            stderr(&result).trim().lines().count(),
-            1,
-            "{}",
-            stderr(&result)
-        );
+        let result = arena(&[&["accuracy"], &args[..], &["--players", "random"]].concat());
+        assert_one_line_error(&result, "arena", needle);
     }
 }
 
@@ -422,32 +412,15 @@ fn td_tables_play_from_a_file_or_a_run_directory() {
     assert!(vs_random.clone().count() == 40 && vs_random.clone().all(|r| r.score_a >= 0.5));
     let out = dir.path().join("x.jsonl");
     let out = out.to_str().unwrap();
-    let wrong = arena(&[
-        "--game",
-        "connect4",
-        "--players",
-        &spec,
-        "random",
-        "--out",
-        out,
-    ]);
-    assert!(
-        stderr(&wrong).contains("a table for tictactoe, not connect4"),
-        "{}",
-        stderr(&wrong)
-    );
-    let missing = arena(&[
-        "--game",
-        "tictactoe",
-        "--players",
-        "td:/nope",
-        "random",
-        "--out",
-        out,
-    ]);
-    assert!(
-        stderr(&missing).contains("table path /nope does not exist"),
-        "{}",
-        stderr(&missing)
-    );
+    for (game, player, want) in [
+        (
+            "connect4",
+            spec.as_str(),
+            "a table for tictactoe, not connect4",
+        ),
+        ("tictactoe", "td:/nope", "table path /nope does not exist"),
+    ] {
+        let args = ["--game", game, "--players", player, "random", "--out", out];
+        assert_one_line_error(&arena(&args), "arena", want);
+    }
 }

@@ -39,6 +39,11 @@ pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, String> {
         .collect()
 }
 
+/// The parser of `--every N`: 1 or more.
+pub fn every_parser() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::new().range(1..)
+}
+
 /// Every `n`-th of `items` from the first, and the last one (a run's newest checkpoint).
 pub fn every_nth<T>(items: Vec<T>, n: usize) -> Vec<T> {
     let last = items.len().saturating_sub(1);

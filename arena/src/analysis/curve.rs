@@ -19,22 +19,28 @@ use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
 use crate::games::ArenaGame;
 use crate::spec::{PlayerSpec, SpecError};
 
-/// What to measure.
-#[derive(Clone, Debug)]
+/// What to measure: the flags of `arena curve`.
+#[derive(Clone, Debug, clap::Args)]
 pub struct CurveOptions {
-    /// The self-play run directory.
+    /// The run directory (tic-tac-toe or connect-four).
     pub run: PathBuf,
-    /// Every `every`-th checkpoint and the latest; 1 = all.
+    /// Measure every N-th checkpoint only (the latest always).
+    #[arg(long, default_value_t = 1, value_parser = checkpoints::every_parser())]
     pub every: usize,
     /// Simulations per move of the searching player (the raw policy is always measured too).
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(1..))]
     pub sims: u32,
-    /// Connect-four: Pons' sets (empty: all six).
+    /// Connect-four: the sets, comma-separated (default: all six, easiest first).
+    #[arg(long, value_delimiter = ',')]
     pub sets: Vec<String>,
     /// Connect-four: the first this many positions of each set.
+    #[arg(long, default_value_t = 100)]
     pub positions: usize,
-    /// Connect-four: the folder of the sets (default: found upwards from here).
+    /// Connect-four: read the sets from this folder (default: the copies compiled in).
+    #[arg(long)]
     pub data: Option<PathBuf>,
     /// Show a progress bar.
+    #[arg(skip = true)]
     pub progress: bool,
 }
 

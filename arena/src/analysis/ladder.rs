@@ -19,24 +19,31 @@ use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
 use crate::spec::{PlayerSpec, parse_all};
 
-/// What to run.
-#[derive(Clone, Debug)]
+/// What to run: the flags of `arena ladder`.
+#[derive(Clone, Debug, clap::Args)]
 pub struct LadderOptions {
     /// The self-play run directory.
     pub run: PathBuf,
     /// Games per pairing.
+    #[arg(long, default_value_t = 20)]
     pub games: u64,
     /// Simulations per move of the checkpoints.
+    #[arg(long, default_value_t = 200)]
     pub sims: u32,
-    /// Reference players; `None`: random, mcts:sims=1000 and the solver where there is one.
+    /// Reference players (default: random, mcts:sims=1000 and solver where there is one).
+    #[arg(long, num_args = 1.., value_name = "SPEC")]
     pub refs: Option<Vec<String>>,
-    /// Random opening plies.
+    /// Random first plies of each pair of games.
+    #[arg(long, default_value_t = 2)]
     pub openings: usize,
-    /// Games at once.
+    /// Games played at once.
+    #[arg(long, default_value_t = 1)]
     pub concurrency: usize,
-    /// Rate every `every`-th checkpoint (in iteration order) and the latest; 1 = all.
+    /// Rate every N-th checkpoint only (in iteration order; the latest always).
+    #[arg(long, default_value_t = 1, value_parser = checkpoints::every_parser())]
     pub every: usize,
     /// Show a progress bar.
+    #[arg(skip = true)]
     pub progress: bool,
 }
 

@@ -4,7 +4,8 @@
 //! arena --game G [--size N] [--komi K] --players SPEC SPEC... --out RESULTS.jsonl [options]
 //! arena ratings RESULTS.jsonl... [--anchor NAME]
 //! arena ladder RUN_DIR [--games N] [--sims N] [--refs SPEC...] [--every N]
-//! arena accuracy --game tictactoe|connect4 --players SPEC... [--sets SET,..] [--positions N]
+//! arena accuracy tictactoe --players SPEC...
+//! arena accuracy connect4 --players SPEC... [--sets SET,..] [--positions N] [--data DIR]
 //! arena curve RUN_DIR [--every N] [--sims N] [--sets SET,..] [--positions N]
 //! arena review RESULTS.jsonl... [--from-ply N] [--top N] [--by-opening]
 //! ```
@@ -13,7 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
-use rzero_arena::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use rzero_arena::analysis::accuracy::{ProblemSet, connect4_sets, score, tictactoe_set};
 use rzero_arena::analysis::curve::{CurveOptions, run_curve, table};
 use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
 use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
@@ -91,46 +92,14 @@ struct MatchArgs {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// The share of optimal moves of players on solved positions (tic-tac-toe: all 4,520;
-    /// connect-four: Pons' benchmark sets).
+    /// The share of optimal moves of players on solved positions.
     Accuracy {
-        /// tictactoe or connect4.
-        #[arg(long)]
-        game: String,
-        /// Player specs.
-        #[arg(long, num_args = 1.., required = true, value_name = "SPEC")]
-        players: Vec<String>,
-        /// Connect-four: the sets, comma-separated (default: all six, easiest first).
-        #[arg(long, value_delimiter = ',')]
-        sets: Vec<String>,
-        /// Connect-four: the first this many positions of each set.
-        #[arg(long, default_value_t = 1000)]
-        positions: usize,
-        /// Connect-four: read the sets from this folder (default: the copies compiled in).
-        #[arg(long)]
-        data: Option<PathBuf>,
+        #[command(subcommand)]
+        game: AccuracyGame,
     },
     /// A run's learning curve: the share of optimal moves of its checkpoints (raw policy and
     /// search) on solved positions, against training core-hours (table, CSV and charts).
-    Curve {
-        /// The run directory (tic-tac-toe or connect-four).
-        run: PathBuf,
-        /// Measure every N-th checkpoint only (the latest always).
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
-        every: u64,
-        /// Simulations per move of the searching player.
-        #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(1..))]
-        sims: u32,
-        /// Connect-four: the sets, comma-separated (default: all six, easiest first).
-        #[arg(long, value_delimiter = ',')]
-        sets: Vec<String>,
-        /// Connect-four: the first this many positions of each set.
-        #[arg(long, default_value_t = 100)]
-        positions: usize,
-        /// Connect-four: read the sets from this folder (default: the copies compiled in).
-        #[arg(long)]
-        data: Option<PathBuf>,
-    },
+    Curve(CurveOptions),
     /// The ratings table of results files.
     Ratings {
         /// Results files (JSON lines), merged.
@@ -160,27 +129,32 @@ enum Command {
         by_opening: bool,
     },
     /// Rate every checkpoint of a self-play run against each other and fixed references.
-    Ladder {
-        /// The run directory.
-        run: PathBuf,
-        /// Games per pairing.
-        #[arg(long, default_value_t = 20)]
-        games: u64,
-        /// Simulations per move of the checkpoints.
-        #[arg(long, default_value_t = 200)]
-        sims: u32,
-        /// Reference players (default: random, mcts:sims=1000 and solver where there is one).
-        #[arg(long, num_args = 1.., value_name = "SPEC")]
-        refs: Option<Vec<String>>,
-        /// Random first plies of each pair of games.
-        #[arg(long, default_value_t = 2)]
-        openings: usize,
-        /// Games played at once.
-        #[arg(long, default_value_t = 1)]
-        concurrency: usize,
-        /// Rate every N-th checkpoint only (the latest always).
-        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
-        every: u64,
+    Ladder(LadderOptions),
+}
+
+/// The game of `arena accuracy`, with the flags that apply to it.
+#[derive(Subcommand, Debug)]
+enum AccuracyGame {
+    /// All 4,520 reachable non-terminal tic-tac-toe positions, judged by minimax.
+    Tictactoe {
+        /// Player specs.
+        #[arg(long, num_args = 1.., required = true, value_name = "SPEC")]
+        players: Vec<String>,
+    },
+    /// Pons' connect-four benchmark sets, judged by the solver.
+    Connect4 {
+        /// Player specs.
+        #[arg(long, num_args = 1.., required = true, value_name = "SPEC")]
+        players: Vec<String>,
+        /// The sets, comma-separated (default: all six, easiest first).
+        #[arg(long, value_delimiter = ',')]
+        sets: Vec<String>,
+        /// The first this many positions of each set.
+        #[arg(long, default_value_t = 1000)]
+        positions: usize,
+        /// Read the sets from this folder (default: the copies compiled in).
+        #[arg(long)]
+        data: Option<PathBuf>,
     },
 }
 
@@ -195,47 +169,9 @@ fn main() -> ExitCode {
             top,
             by_opening,
         }) => review(&files, from_ply.map(|p| p as usize), top, by_opening),
-        Some(Command::Ladder {
-            run,
-            games,
-            sims,
-            refs,
-            openings,
-            concurrency,
-            every,
-        }) => ladder(LadderOptions {
-            run,
-            games,
-            sims,
-            refs,
-            openings,
-            concurrency,
-            every: every as usize,
-            progress: true,
-        }),
-        Some(Command::Accuracy {
-            game,
-            players,
-            sets,
-            positions,
-            data,
-        }) => accuracy(&game, &players, &sets, positions, data),
-        Some(Command::Curve {
-            run,
-            every,
-            sims,
-            sets,
-            positions,
-            data,
-        }) => curve(CurveOptions {
-            run,
-            every: every as usize,
-            sims,
-            sets,
-            positions,
-            data,
-            progress: true,
-        }),
+        Some(Command::Ladder(options)) => ladder(options),
+        Some(Command::Accuracy { game }) => accuracy(game),
+        Some(Command::Curve(options)) => curve(options),
         None => play(cli.play),
     };
     match result {
@@ -287,32 +223,23 @@ fn play(args: MatchArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn accuracy(
-    game: &str,
-    players: &[String],
-    sets: &[String],
-    positions: usize,
-    data: Option<PathBuf>,
-) -> Result<(), String> {
-    let specs = parse_all(players).map_err(|e| e.to_string())?;
+fn accuracy(game: AccuracyGame) -> Result<(), String> {
     match game {
-        "tictactoe" => score_all(&specs, &[tictactoe_set()?]),
-        "connect4" => score_all(&specs, &connect4_sets(data.as_deref(), sets, positions)?),
-        other => Err(format!(
-            "accuracy needs solved positions: tictactoe or connect4, not {other}"
-        )),
+        AccuracyGame::Tictactoe { players } => score_all(&players, &[tictactoe_set()?]),
+        AccuracyGame::Connect4 {
+            players,
+            sets,
+            positions,
+            data,
+        } => score_all(&players, &connect4_sets(data.as_deref(), &sets, positions)?),
     }
 }
 
 /// Prints one line per player and set.
-fn score_all<G: ArenaGame>(
-    specs: &[rzero_arena::spec::PlayerSpec],
-    sets: &[ProblemSet<G>],
-) -> Result<(), String> {
-    for spec in specs {
+fn score_all<G: ArenaGame>(players: &[String], sets: &[ProblemSet<G>]) -> Result<(), String> {
+    for spec in &parse_all(players).map_err(|e| e.to_string())? {
         for set in sets {
-            let result: Score = score(spec, set, true)?;
-            println!("{}", result.line());
+            println!("{}", score(spec, set, true)?.line());
         }
     }
     Ok(())
