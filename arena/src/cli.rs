@@ -1,9 +1,41 @@
-//! What the two binaries share: argument errors as one line, and exit codes.
+//! What the two binaries share: argument errors as one line, library errors as their one-line
+//! message, and exit codes.
 
 use std::process::ExitCode;
 
 use clap::Parser;
 use clap::error::ErrorKind;
+
+use crate::analysis::AnalysisError;
+use crate::formats::ratings::RatingsError;
+use crate::formats::records::RecordError;
+use crate::games::GameError;
+use crate::matches::MatchError;
+use crate::models::UnpackError;
+use crate::players::PlayerError;
+use crate::spec::SpecError;
+
+/// Lets a binary's `?` turn each library error into the one line it prints.
+macro_rules! one_line {
+    ($($error:ty),* $(,)?) => {
+        $(impl From<$error> for String {
+            fn from(e: $error) -> String {
+                e.to_string()
+            }
+        })*
+    };
+}
+
+one_line!(
+    AnalysisError,
+    GameError,
+    MatchError,
+    PlayerError,
+    RatingsError,
+    RecordError,
+    SpecError,
+    UnpackError,
+);
 
 /// Parses the command line; help and version print and exit 0, errors print one line
 /// (`PROGRAM: what is wrong`) and exit 2.

@@ -7,18 +7,53 @@
 use rzero_engine::Game;
 use rzero_engine::bot::{Bot, MinimaxBot};
 use rzero_games::connect4::Connect4;
-use rzero_games::go::{Go, GoConfig};
+use rzero_games::go::{Go, GoConfig, GoConfigError};
 use rzero_games::tictactoe::TicTacToe;
 
 use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
-use crate::formats::sgf::{GoGame, write_go};
+use crate::formats::sgf::{GoGame, SgfError, write_go};
 use crate::players::solver::Connect4Solver;
+
+/// Why a game cannot be set up as asked.
+#[derive(Debug, thiserror::Error)]
+pub enum GameError {
+    /// A name that is none of [`GAME_NAMES`].
+    #[error("unknown game '{0}' (expected {names})", names = GAME_NAMES.join(", "))]
+    Unknown(String),
+    /// Another board size for a game with one size.
+    #[error("{game} is played on size {size} only")]
+    FixedSize {
+        /// The game's name.
+        game: String,
+        /// Its only size.
+        size: usize,
+    },
+    /// Komi for a game without it.
+    #[error("{0} has no komi")]
+    NoKomi(String),
+    /// A Go configuration out of range.
+    #[error(transparent)]
+    Go(#[from] GoConfigError),
+    /// A stored configuration that does not parse.
+    #[error("bad {game} configuration {config}: {source}")]
+    Config {
+        /// The game's name.
+        game: String,
+        /// The configuration as stored.
+        config: serde_json::Value,
+        /// Why it does not parse.
+        source: serde_json::Error,
+    },
+    /// A perfect player asked of a game that has none.
+    #[error("there is no solver for {0}")]
+    NoSolver(&'static str),
+}
 
 /// A game the arena can play, with what matches need beyond the [`Game`] trait.
 pub trait ArenaGame: Game {
     /// The perfect player, seeded to choose among equally good moves; an error where the game
     /// has none.
-    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, String>;
+    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, GameError>;
 
     /// The GTP commands that set an external engine up for a game from `start`.
     fn gtp_setup(start: &Self) -> Vec<String> {
@@ -27,7 +62,7 @@ pub trait ArenaGame: Game {
     }
 
     /// The start position on a board of `size` (GTP `boardsize`), or why not.
-    fn resized(start: &Self, size: usize) -> Result<Self, String>;
+    fn resized(start: &Self, size: usize) -> Result<Self, GameError>;
 
     /// The start position with `komi`; `None` for games without komi (GTP `komi` is ignored).
     fn with_komi(start: &Self, komi: f32) -> Option<Self> {
@@ -47,44 +82,47 @@ pub trait ArenaGame: Game {
     }
 
     /// The finished game `record`, ending in `self`, as SGF, for games that have an SGF form.
-    fn sgf(&self, record: &GameRecord) -> Option<Result<String, String>> {
+    fn sgf(&self, record: &GameRecord) -> Option<Result<String, SgfError>> {
         let _ = record;
         None
     }
 }
 
 /// The fixed board size of a game without sizes, checked for GTP `boardsize`.
-fn only_size<G: Game>(start: &G, size: usize, fixed: usize) -> Result<G, String> {
+fn only_size<G: Game>(start: &G, size: usize, fixed: usize) -> Result<G, GameError> {
     if size == fixed {
         Ok(start.clone())
     } else {
-        Err(format!("{} is played on size {fixed} only", G::NAME))
+        Err(GameError::FixedSize {
+            game: G::NAME.into(),
+            size: fixed,
+        })
     }
 }
 
 impl ArenaGame for TicTacToe {
-    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, String> {
+    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, GameError> {
         Ok(Box::new(MinimaxBot::new(Some(seed))))
     }
 
-    fn resized(start: &Self, size: usize) -> Result<Self, String> {
+    fn resized(start: &Self, size: usize) -> Result<Self, GameError> {
         only_size(start, size, 3)
     }
 }
 
 impl ArenaGame for Connect4 {
-    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, String> {
+    fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, GameError> {
         Ok(Box::new(Connect4Solver::new(seed)))
     }
 
-    fn resized(start: &Self, size: usize) -> Result<Self, String> {
+    fn resized(start: &Self, size: usize) -> Result<Self, GameError> {
         only_size(start, size, 7)
     }
 }
 
 impl ArenaGame for Go {
-    fn solver_bot(_seed: u64) -> Result<Box<dyn Bot<Self>>, String> {
-        Err("there is no solver for Go".into())
+    fn solver_bot(_seed: u64) -> Result<Box<dyn Bot<Self>>, GameError> {
+        Err(GameError::NoSolver("Go"))
     }
 
     fn gtp_setup(start: &Self) -> Vec<String> {
@@ -96,12 +134,12 @@ impl ArenaGame for Go {
         ]
     }
 
-    fn resized(start: &Self, size: usize) -> Result<Self, String> {
+    fn resized(start: &Self, size: usize) -> Result<Self, GameError> {
         let config = GoConfig {
             size,
             ..*start.config()
         };
-        Go::try_new(config).map_err(|e| e.to_string())
+        Ok(Go::try_new(config)?)
     }
 
     fn with_komi(start: &Self, komi: f32) -> Option<Self> {
@@ -120,7 +158,7 @@ impl ArenaGame for Go {
         action != self.pass_action()
     }
 
-    fn sgf(&self, record: &GameRecord) -> Option<Result<String, String>> {
+    fn sgf(&self, record: &GameRecord) -> Option<Result<String, SgfError>> {
         let (black, white) = match record.first_mover {
             Side::A => (&record.player_a, &record.player_b),
             Side::B => (&record.player_b, &record.player_a),
@@ -140,7 +178,7 @@ impl ArenaGame for Go {
             result: &result,
             moves: &record.moves,
         };
-        Some(write_go(&game).map_err(|e| e.to_string()))
+        Some(write_go(&game))
     }
 }
 
@@ -192,10 +230,17 @@ pub const GAME_NAMES: [&str; 3] = ["tictactoe", "connect4", "go"];
 
 impl GameChoice {
     /// The game called `name`, with `size` and `komi` where it has them.
-    pub fn new(name: &str, size: Option<usize>, komi: Option<f32>) -> Result<GameChoice, String> {
+    pub fn new(
+        name: &str,
+        size: Option<usize>,
+        komi: Option<f32>,
+    ) -> Result<GameChoice, GameError> {
         let fixed = |game: GameChoice, n: usize| match (size, komi) {
-            (Some(s), _) if s != n => Err(format!("{name} is played on size {n} only")),
-            (_, Some(_)) => Err(format!("{name} has no komi")),
+            (Some(s), _) if s != n => Err(GameError::FixedSize {
+                game: name.into(),
+                size: n,
+            }),
+            (_, Some(_)) => Err(GameError::NoKomi(name.into())),
             _ => Ok(game),
         };
         match name {
@@ -206,23 +251,24 @@ impl GameChoice {
                 if let Some(k) = komi {
                     config.komi = k;
                 }
-                config.validate().map_err(|e| e.to_string())?;
+                config.validate()?;
                 Ok(GameChoice::Go(config))
             }
-            _ => Err(format!(
-                "unknown game '{name}' (expected {})",
-                GAME_NAMES.join(", ")
-            )),
+            _ => Err(GameError::Unknown(name.into())),
         }
     }
 
     /// The game `name` with the configuration stored in a checkpoint (`Game::Config` as JSON).
-    pub fn from_config(name: &str, config: &serde_json::Value) -> Result<GameChoice, String> {
-        let bad = |e: serde_json::Error| format!("bad {name} configuration {config}: {e}");
+    pub fn from_config(name: &str, config: &serde_json::Value) -> Result<GameChoice, GameError> {
+        let bad = |source| GameError::Config {
+            game: name.into(),
+            config: config.clone(),
+            source,
+        };
         match name {
             "go" => {
                 let config: GoConfig = serde_json::from_value(config.clone()).map_err(bad)?;
-                config.validate().map_err(|e| e.to_string())?;
+                config.validate()?;
                 Ok(GameChoice::Go(config))
             }
             _ => GameChoice::new(name, None, None),

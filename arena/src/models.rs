@@ -14,6 +14,16 @@ use rzero_engine::network::checkpoint::{META_FILE, WEIGHTS_FILE, fnv1a};
 
 use crate::games::GameChoice;
 
+/// Why a shipped model could not be written out.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot unpack model {name}: {source}")]
+pub struct UnpackError {
+    /// The model's name.
+    pub name: &'static str,
+    /// Why.
+    pub source: std::io::Error,
+}
+
 /// A checkpoint compiled into the binary.
 #[derive(Clone, Copy, Debug)]
 pub struct ShippedModel {
@@ -67,10 +77,13 @@ pub fn strongest(game: &GameChoice) -> Option<&'static ShippedModel> {
 
 /// Writes `model`'s files into a directory of the temporary folder (once per weights hash)
 /// and returns it.
-pub fn unpack(model: &ShippedModel) -> Result<PathBuf, String> {
+pub fn unpack(model: &ShippedModel) -> Result<PathBuf, UnpackError> {
     let hash = fnv1a(model.weights);
     let dir = std::env::temp_dir().join(format!("rzero-model-{}-{hash:016x}", model.name));
-    let fail = |e: std::io::Error| format!("cannot unpack model {}: {e}", model.name);
+    let fail = |source| UnpackError {
+        name: model.name,
+        source,
+    };
     std::fs::create_dir_all(&dir).map_err(fail)?;
     for (file, bytes) in [(META_FILE, model.meta), (WEIGHTS_FILE, model.weights)] {
         let path = dir.join(file);
@@ -84,7 +97,7 @@ pub fn unpack(model: &ShippedModel) -> Result<PathBuf, String> {
 
 /// The spec of the strongest player `play` offers for `game`: the strongest shipped model, else
 /// perfect play where it is instant (tic-tac-toe), else rollout UCT at about a second a move.
-pub fn default_player(game: &GameChoice) -> Result<String, String> {
+pub fn default_player(game: &GameChoice) -> Result<String, UnpackError> {
     if let Some(model) = strongest(game) {
         let dir = unpack(model)?;
         return Ok(format!("az:{}:{}", dir.display(), model.options));

@@ -379,7 +379,7 @@ fn accuracy_scores_players_on_solved_positions() {
             vec!["tictactoe", "--sets", "Test_L3_R1"],
             "unexpected argument '--sets'",
         ),
-        (vec!["connect4", "--sets", "Test_X"], "cannot read"),
+        (vec!["connect4", "--sets", "Test_X"], "no Pons set 'Test_X'"),
     ] {
         let result = arena(&[&["accuracy"], &args[..], &["--players", "random"]].concat());
         assert_one_line_error(&result, "arena", needle);

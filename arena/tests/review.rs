@@ -109,7 +109,9 @@ fn unjudgeable_results_are_refused_with_a_reason() {
         (&[late], "ply 8: move after the end"),
     ];
     for (records, want) in cases {
-        let err = review_records(records, None, false).unwrap_err();
+        let err = review_records(records, None, false)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(want), "{err} lacks {want}");
     }
 }
@@ -159,12 +161,13 @@ fn a_connect4_player_that_misses_its_win_scores_nothing_from_a_won_opening() {
 #[test]
 fn a_split_needs_games_with_openings() {
     let games = [record("tictactoe", 0, &EDGE_REPLY, Outcome::FirstMoverWin)];
-    let err = split_records(&games, false).unwrap_err();
+    let err = split_records(&games, false).unwrap_err().to_string();
     assert!(err.contains("no random opening plies"), "{err}");
     let go = [record("go", 1, &["d4"], Outcome::Draw)];
     assert!(
         split_records(&go, false)
             .unwrap_err()
+            .to_string()
             .contains("needs a solved game")
     );
 }

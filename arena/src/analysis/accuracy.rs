@@ -16,6 +16,7 @@ use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::evaluate::reachable;
 use rzero_selfplay::progress;
 
+use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
 use crate::players::{Turn, build};
 use crate::spec::PlayerSpec;
@@ -39,15 +40,15 @@ pub struct ProblemSet<G> {
 }
 
 /// Every reachable non-terminal tic-tac-toe position with its minimax-optimal moves.
-pub fn tictactoe_set() -> Result<ProblemSet<TicTacToe>, String> {
+pub fn tictactoe_set() -> Result<ProblemSet<TicTacToe>, AnalysisError> {
     let mut solver = Minimax::new();
     let problems = reachable(&TicTacToe::default())
         .into_iter()
         .map(|position| {
-            let optimal = solver.best_actions(&position).map_err(|e| e.to_string())?;
+            let optimal = solver.best_actions(&position)?;
             Ok(Problem { position, optimal })
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, AnalysisError>>()?;
     Ok(ProblemSet {
         name: "all".into(),
         problems,
@@ -60,12 +61,11 @@ pub fn connect4_set(
     set: &PonsSet,
     data: Option<&Path>,
     limit: usize,
-) -> Result<ProblemSet<Connect4>, String> {
+) -> Result<ProblemSet<Connect4>, AnalysisError> {
     let mut positions = match data {
         Some(dir) => set.read_from(dir),
         None => set.positions(),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     positions.truncate(limit);
     let problems = positions
         .into_par_iter()
@@ -86,13 +86,13 @@ pub fn connect4_sets(
     data: Option<&Path>,
     names: &[String],
     positions: usize,
-) -> Result<Vec<ProblemSet<Connect4>>, String> {
+) -> Result<Vec<ProblemSet<Connect4>>, AnalysisError> {
     let sets: Vec<&PonsSet> = if names.is_empty() {
         SETS.iter().collect()
     } else {
         names
             .iter()
-            .map(|name| PonsSet::named(name).map_err(|e| e.to_string()))
+            .map(|name| PonsSet::named(name))
             .collect::<Result<_, _>>()?
     };
     sets.into_iter()
@@ -148,15 +148,22 @@ pub fn score<G: ArenaGame>(
     spec: &PlayerSpec,
     set: &ProblemSet<G>,
     progress: bool,
-) -> Result<Score, String> {
-    let first = &set.problems.first().ok_or("the set is empty")?.position;
+) -> Result<Score, AnalysisError> {
+    let first = &set
+        .problems
+        .first()
+        .ok_or(AnalysisError::EmptySet)?
+        .position;
     let mut player = build(spec, first)?;
     let template = "{msg} [{bar:30}] {pos}/{len}, ETA {eta}";
     let bar = progress::bar(set.problems.len() as u64, progress, template);
     bar.set_message(format!("{spec} on {}", set.name));
     let mut hits = 0;
     for (i, problem) in set.problems.iter().enumerate() {
-        let fail = |e: crate::players::Failure| format!("{spec}: {e}");
+        let fail = |source| AnalysisError::Failed {
+            spec: spec.to_string(),
+            source,
+        };
         player.new_game(&problem.position, i as u64).map_err(fail)?;
         if let Turn::Play(decision) = player.turn(&problem.position).map_err(fail)? {
             hits += usize::from(problem.optimal.contains(&decision.action));

@@ -6,6 +6,8 @@ use rzero_engine::network::checkpoint::{CheckpointMeta, read_meta};
 use rzero_selfplay::metrics::{self, IterationMetrics};
 use rzero_selfplay::rundir::RunDir;
 
+use crate::analysis::error::AnalysisError;
+
 /// A checkpoint of a run.
 #[derive(Clone, Debug)]
 pub struct Checkpoint {
@@ -17,8 +19,11 @@ pub struct Checkpoint {
 
 /// Every checkpoint directory (with its metadata) under `dir`, in name (= iteration) order;
 /// an error if there is none.
-pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, String> {
-    let entries = std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, AnalysisError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| AnalysisError::Folder {
+        path: dir.into(),
+        source,
+    })?;
     let mut dirs: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("meta.json").is_file())
@@ -29,11 +34,11 @@ pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, String> {
         .collect();
     dirs.sort();
     if dirs.is_empty() {
-        return Err(format!("{} holds no checkpoints yet", dir.display()));
+        return Err(AnalysisError::NoCheckpoints(dir.into()));
     }
     dirs.into_iter()
         .map(|dir| {
-            let meta = read_meta(&dir).map_err(|e| e.to_string())?;
+            let meta = read_meta(&dir)?;
             Ok(Checkpoint { dir, meta })
         })
         .collect()
@@ -61,8 +66,8 @@ pub fn every_nth<T>(items: Vec<T>, n: usize) -> Vec<T> {
 pub fn metrics_of(
     run: &RunDir,
     checkpoints: &[Checkpoint],
-) -> Result<Vec<IterationMetrics>, String> {
-    let records = metrics::read(&run.metrics_jsonl()).map_err(|e| e.to_string())?;
+) -> Result<Vec<IterationMetrics>, AnalysisError> {
+    let records = metrics::read(&run.metrics_jsonl())?;
     Ok(checkpoints
         .iter()
         .map(|c| {

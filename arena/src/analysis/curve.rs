@@ -16,8 +16,9 @@ use rzero_selfplay::rundir::RunDir;
 
 use crate::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
 use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
+use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
-use crate::spec::{PlayerSpec, SpecError};
+use crate::spec::PlayerSpec;
 
 /// What to measure: the flags of `arena curve`.
 #[derive(Clone, Debug, clap::Args)]
@@ -65,12 +66,12 @@ pub struct CurveReport {
     /// The CSV file.
     pub csv: PathBuf,
     /// The charts written, or why none could be.
-    pub plots: Result<Vec<PathBuf>, String>,
+    pub plots: Result<Vec<PathBuf>, AnalysisError>,
 }
 
-/// Measures the curve and writes its CSV and charts; errors are one line.
-pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, String> {
-    let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
+/// Measures the curve and writes its CSV and charts.
+pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, AnalysisError> {
+    let run = RunDir::open(&options.run)?;
     let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let metrics = checkpoints::metrics_of(&run, &checkpoints)?;
     let points = match checkpoints[0].meta.game.as_str() {
@@ -80,15 +81,17 @@ pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, String> {
             measure(&checkpoints, &metrics, &sets, options)?
         }
         other => {
-            return Err(format!(
-                "{}: {other} has no solved positions (curves need tictactoe or connect4)",
-                options.run.display()
-            ));
+            return Err(AnalysisError::Unsolved {
+                run: options.run.clone(),
+                game: other.into(),
+            });
         }
     };
     let csv = run.root().join("accuracy.csv");
-    atomic::write(&csv, to_csv(&points).as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    atomic::write(&csv, to_csv(&points).as_bytes()).map_err(|source| AnalysisError::Write {
+        path: csv.clone(),
+        source,
+    })?;
     let plots = plot(&run.plots_dir().join("accuracy"), &points, options.sims);
     Ok(CurveReport { points, csv, plots })
 }
@@ -99,7 +102,7 @@ fn measure<G: ArenaGame>(
     metrics: &[IterationMetrics],
     sets: &[ProblemSet<G>],
     options: &CurveOptions,
-) -> Result<Vec<CurvePoint>, String> {
+) -> Result<Vec<CurvePoint>, AnalysisError> {
     let jobs: Vec<(usize, u32, usize)> = (0..checkpoints.len())
         .flat_map(|c| [0, options.sims].map(|sims| (c, sims)))
         .flat_map(|(c, sims)| (0..sets.len()).map(move |s| (c, sims, s)))
@@ -113,7 +116,7 @@ fn measure<G: ArenaGame>(
         .par_iter()
         .map(|&(c, sims, s)| {
             let text = format!("az:{}:sims={sims}", checkpoints[c].dir.display());
-            let spec: PlayerSpec = text.parse().map_err(|e: SpecError| e.to_string())?;
+            let spec: PlayerSpec = text.parse()?;
             let score = score(&spec, &sets[s], false)?;
             bar.inc(1);
             Ok(CurvePoint {
@@ -123,7 +126,7 @@ fn measure<G: ArenaGame>(
                 score,
             })
         })
-        .collect::<Result<Vec<_>, String>>();
+        .collect::<Result<Vec<_>, AnalysisError>>();
     bar.finish_and_clear();
     points
 }
@@ -198,8 +201,11 @@ fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
 }
 
 /// One chart per policy: a line per set, share of optimal moves against core-hours.
-fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, AnalysisError> {
+    std::fs::create_dir_all(dir).map_err(|source| AnalysisError::Folder {
+        path: dir.into(),
+        source,
+    })?;
     let sets = distinct(points.iter().map(|p| p.score.set.clone()));
     let charts = [
         (0, "raw.png", "Optimal moves, raw policy".to_string()),
@@ -230,7 +236,7 @@ fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, St
                 "training core-hours",
                 "share of optimal moves",
             );
-            line_chart(&path, axes, &lines, Some(0.0..1.0)).map_err(|e| e.to_string())?;
+            line_chart(&path, axes, &lines, Some(0.0..1.0))?;
             Ok(path)
         })
         .collect()

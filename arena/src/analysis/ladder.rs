@@ -14,6 +14,7 @@ use rzero_selfplay::plot::plot_records;
 use rzero_selfplay::rundir::RunDir;
 
 use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
+use crate::analysis::error::AnalysisError;
 use crate::formats::ratings::{rate, ratings_table};
 use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
@@ -55,14 +56,14 @@ pub struct LadderReport {
     /// The results file.
     pub results: PathBuf,
     /// The charts written, or why none could be.
-    pub plots: Result<Vec<PathBuf>, String>,
+    pub plots: Result<Vec<PathBuf>, AnalysisError>,
     /// The match itself.
     pub matches: MatchReport,
 }
 
-/// Runs the ladder; errors are one line.
-pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
-    let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
+/// Runs the ladder.
+pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, AnalysisError> {
+    let run = RunDir::open(&options.run)?;
     let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let first = &checkpoints[0].meta;
     let game = GameChoice::from_config(&first.game, &first.game_config)?;
@@ -71,7 +72,7 @@ pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
         .map(|c| format!("az:{}:sims={}", c.dir.display(), options.sims))
         .collect();
     texts.extend(options.refs.clone().unwrap_or_else(|| default_refs(&game)));
-    let players = parse_all(&texts).map_err(|e| e.to_string())?;
+    let players = parse_all(&texts)?;
     let pairings = ladder_pairings(checkpoints.len(), players.len() - checkpoints.len());
     let results = run.root().join("ladder.jsonl");
     let match_options = MatchOptions {
@@ -123,7 +124,7 @@ fn plot(
     checkpoints: &[Checkpoint],
     players: &[PlayerSpec],
     report: &MatchReport,
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<PathBuf>, AnalysisError> {
     let ratings = rate(&report.records, None)?;
     let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)?
         .into_iter()
@@ -133,5 +134,5 @@ fn plot(
             Some(m)
         })
         .collect();
-    plot_records(&records, &run.plots_dir().join("ladder")).map_err(|e| e.to_string())
+    Ok(plot_records(&records, &run.plots_dir().join("ladder"))?)
 }

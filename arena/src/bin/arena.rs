@@ -14,6 +14,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
+use rzero_arena::analysis::AnalysisError;
 use rzero_arena::analysis::accuracy::{ProblemSet, connect4_sets, score, tictactoe_set};
 use rzero_arena::analysis::curve::{CurveOptions, run_curve, table};
 use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
@@ -183,7 +184,7 @@ fn main() -> ExitCode {
 fn play(args: MatchArgs) -> Result<(), String> {
     let name = args.game.as_deref().unwrap_or_default();
     let game = GameChoice::new(name, args.size, args.komi)?;
-    let players = parse_all(&args.players).map_err(|e| e.to_string())?;
+    let players = parse_all(&args.players)?;
     let sprt = match &args.sprt {
         Some(text) => Some(SprtOptions::parse(text, args.sprt_per_game)?),
         None => None,
@@ -237,7 +238,7 @@ fn accuracy(game: AccuracyGame) -> Result<(), String> {
 
 /// Prints one line per player and set.
 fn score_all<G: ArenaGame>(players: &[String], sets: &[ProblemSet<G>]) -> Result<(), String> {
-    for spec in &parse_all(players).map_err(|e| e.to_string())? {
+    for spec in &parse_all(players)? {
         for set in sets {
             println!("{}", score(spec, set, true)?.line());
         }
@@ -255,7 +256,7 @@ fn curve(options: CurveOptions) -> Result<(), String> {
 
 /// The games of results files, merged; an unfinished last line is skipped with a warning.
 fn read_results(files: &[PathBuf]) -> Result<Vec<GameRecord>, String> {
-    let report = read_merged(files).map_err(|e| e.to_string())?;
+    let report = read_merged(files)?;
     for path in &report.truncated {
         eprintln!("arena: {}: skipped an unfinished last line", path.display());
     }
@@ -296,7 +297,7 @@ fn ladder(options: LadderOptions) -> Result<(), String> {
 }
 
 /// Names the charts written, or says on stderr why there are none.
-fn print_charts(plots: &Result<Vec<PathBuf>, String>) {
+fn print_charts(plots: &Result<Vec<PathBuf>, AnalysisError>) {
     match plots {
         Ok(files) => files
             .iter()

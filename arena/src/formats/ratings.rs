@@ -6,9 +6,20 @@
 
 use std::collections::HashMap;
 
-use crate::formats::records::{GameRecord, pairwise};
+use crate::formats::records::{GameRecord, RecordError, pairwise};
 use crate::formats::table::render;
-use crate::statistics::elo::{EloOptions, Ratings, fit_ratings};
+use crate::statistics::elo::{EloError, EloOptions, Ratings, fit_ratings};
+
+/// Why records cannot be rated.
+#[derive(Debug, thiserror::Error)]
+pub enum RatingsError {
+    /// Records that do not tally.
+    #[error(transparent)]
+    Records(#[from] RecordError),
+    /// Results the fit cannot rate.
+    #[error(transparent)]
+    Elo(#[from] EloError),
+}
 
 /// `records` in canonical order: by match (first appearance), then by game index.
 pub fn canonical_order(records: &[GameRecord]) -> Vec<&GameRecord> {
@@ -24,17 +35,17 @@ pub fn canonical_order(records: &[GameRecord]) -> Vec<&GameRecord> {
 
 /// Maximum-likelihood ratings of `records`, anchored at `anchor` (default: the first player
 /// in canonical order).
-pub fn rate(records: &[GameRecord], anchor: Option<&str>) -> Result<Ratings, String> {
+pub fn rate(records: &[GameRecord], anchor: Option<&str>) -> Result<Ratings, RatingsError> {
     let ordered: Vec<GameRecord> = canonical_order(records).into_iter().cloned().collect();
-    let pairs = pairwise(&ordered).map_err(|e| e.to_string())?;
+    let pairs = pairwise(&ordered)?;
     let options = EloOptions {
         anchor: anchor.map(str::to_string),
         ..EloOptions::default()
     };
-    fit_ratings(&pairs, &options).map_err(|e| e.to_string())
+    Ok(fit_ratings(&pairs, &options)?)
 }
 
 /// The ratings table of `records` (see [`rate`]).
-pub fn ratings_table(records: &[GameRecord], anchor: Option<&str>) -> Result<String, String> {
+pub fn ratings_table(records: &[GameRecord], anchor: Option<&str>) -> Result<String, RatingsError> {
     rate(records, anchor).map(|r| render(&r))
 }

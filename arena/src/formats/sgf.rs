@@ -27,7 +27,7 @@ pub struct GoGame<'a> {
 }
 
 /// Why a game could not be written.
-#[derive(Debug, thiserror::Error, PartialEq)]
+#[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum SgfError {
     /// Board size outside 1 to 25.
     #[error("board size {0} is outside 1 to 25")]

@@ -23,6 +23,25 @@ const UNTIMED_MOVE_TIMEOUT: Duration = Duration::from_secs(300);
 /// Grace beyond a timed move's limit before the engine counts as out of time.
 const MOVE_GRACE: Duration = Duration::from_secs(2);
 
+/// Why an engine process did not start.
+#[derive(Debug, thiserror::Error)]
+pub enum SpawnError {
+    /// No program named.
+    #[error("empty GTP command line")]
+    Empty,
+    /// The program did not start.
+    #[error("cannot start GTP engine {program}: {source}")]
+    Start {
+        /// The program.
+        program: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A pipe to it that could not be opened.
+    #[error("engine {0} unavailable")]
+    Pipe(&'static str),
+}
+
 /// A running engine process.
 pub struct GtpEngine {
     child: Child,
@@ -33,17 +52,20 @@ pub struct GtpEngine {
 
 impl GtpEngine {
     /// Starts `command` (program and arguments).
-    pub fn spawn(command: &[String]) -> Result<GtpEngine, String> {
-        let program = command.first().ok_or("empty GTP command line")?.clone();
+    pub fn spawn(command: &[String]) -> Result<GtpEngine, SpawnError> {
+        let program = command.first().ok_or(SpawnError::Empty)?.clone();
         let mut child = Command::new(&program)
             .args(&command[1..])
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
             .stderr(Stdio::null())
             .spawn()
-            .map_err(|e| format!("cannot start GTP engine {program}: {e}"))?;
-        let stdin = child.stdin.take().ok_or("engine stdin unavailable")?;
-        let stdout = child.stdout.take().ok_or("engine stdout unavailable")?;
+            .map_err(|source| SpawnError::Start {
+                program: program.clone(),
+                source,
+            })?;
+        let stdin = child.stdin.take().ok_or(SpawnError::Pipe("stdin"))?;
+        let stdout = child.stdout.take().ok_or(SpawnError::Pipe("stdout"))?;
         let (send, lines) = channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines() {
@@ -129,7 +151,7 @@ pub struct GtpPlayer {
 
 impl GtpPlayer {
     /// Starts the engine and checks that it speaks GTP v2.
-    pub fn start(name: &str, command: &[String], time: Option<Duration>) -> Result<Self, String> {
+    pub fn start(name: &str, command: &[String], time: Option<Duration>) -> Result<Self, Failure> {
         let mut player = GtpPlayer {
             name: name.to_string(),
             command: command.to_vec(),
@@ -140,14 +162,15 @@ impl GtpPlayer {
             sent_time: None,
             own: None,
         };
-        player.engine().map_err(|e| e.to_string())?;
+        player.engine()?;
         Ok(player)
     }
 
     /// The running engine, started (and checked) if it is not running.
     fn engine(&mut self) -> Result<&mut GtpEngine, Failure> {
         if self.engine.is_none() {
-            let mut engine = GtpEngine::spawn(&self.command).map_err(Failure::Crash)?;
+            let spawned = GtpEngine::spawn(&self.command);
+            let mut engine = spawned.map_err(|e| Failure::Crash(e.to_string()))?;
             let version = engine.expect("protocol_version", COMMAND_TIMEOUT)?;
             if version.trim() != "2" {
                 return Err(Failure::Crash(format!(

@@ -8,6 +8,7 @@
 //! - [`worker`]: the threads that play;
 //! - [`stopping`]: the SPRT settings and its running state.
 
+pub mod error;
 pub mod openings;
 pub mod options;
 pub mod runner;
@@ -24,11 +25,12 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rzero_engine::Game;
 use rzero_engine::network::checkpoint::fnv1a;
 
-use crate::formats::records::{self, GameRecord, completed_indices};
+use crate::formats::records::{self, GameRecord, RecordError, completed_indices};
 use crate::games::ArenaGame;
 use crate::matches::schedule::{Job, jobs};
 use crate::players::build;
-use crate::spec::{Kind, PlayerSpec};
+use crate::spec::Kind;
+pub use error::MatchError;
 pub use options::MatchOptions;
 pub use stopping::{SprtOptions, SprtReport, SprtState};
 use worker::{Context, Finished, Gate, work};
@@ -48,8 +50,11 @@ pub struct MatchReport {
     pub records: Vec<GameRecord>,
 }
 
-/// Plays the match from `start` and returns what happened; errors are one line.
-pub fn run_match<G: ArenaGame>(start: &G, options: &MatchOptions) -> Result<MatchReport, String> {
+/// Plays the match from `start` and returns what happened.
+pub fn run_match<G: ArenaGame>(
+    start: &G,
+    options: &MatchOptions,
+) -> Result<MatchReport, MatchError> {
     options.check()?;
     for (i, spec) in options.players.iter().enumerate() {
         if !options.players[..i].contains(spec) && !matches!(spec.kind, Kind::Human) {
@@ -110,11 +115,11 @@ pub fn match_id<G: Game>(start: &G, options: &MatchOptions) -> String {
 }
 
 /// The records of `path`, none if it does not exist; a cut-off last line is reported.
-pub fn read_records(path: &Path) -> Result<Vec<GameRecord>, String> {
+pub fn read_records(path: &Path) -> Result<Vec<GameRecord>, RecordError> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    let report = records::read_all(path).map_err(|e| e.to_string())?;
+    let report = records::read_all(path)?;
     for file in &report.truncated {
         eprintln!("arena: {}: skipped an unfinished last line", file.display());
     }
@@ -152,7 +157,7 @@ fn play_all<G: ArenaGame>(
     match_id: &str,
     pending: VecDeque<Job>,
     sprt: &mut Option<SprtState>,
-) -> Result<u64, String> {
+) -> Result<u64, MatchError> {
     let bar = progress_bar(options, pending.len() as u64);
     let workers = options.concurrency.min(pending.len());
     let gate = Gate::new(pending, workers);
@@ -205,23 +210,22 @@ fn save(
     match_id: &str,
     finished: &Finished,
     sprt: &mut Option<SprtState>,
-) -> Result<(), String> {
+) -> Result<(), MatchError> {
     let record = &finished.record;
-    if let Some(sgf) = &finished.sgf {
-        let path = sgf_path(&options.out, match_id, record.game_index);
-        let text = sgf
-            .as_ref()
-            .map_err(|e| format!("SGF of game {}: {e}", record.game_index))?;
+    if let Some(sgf) = finished.sgf.clone() {
+        let index = record.game_index;
+        let text = sgf.map_err(|source| MatchError::Sgf { index, source })?;
+        let path = sgf_path(&options.out, match_id, index);
         let written = path
             .parent()
             .map_or(Ok(()), std::fs::create_dir_all)
             .and_then(|()| rzero_engine::atomic::write(&path, text.as_bytes()));
-        written.map_err(|e| format!("{}: {e}", path.display()))?;
+        written.map_err(|source| MatchError::Write { path, source })?;
     }
-    records::append(&options.out, record).map_err(|e| e.to_string())?;
+    records::append(&options.out, record)?;
     match sprt {
         // A game that was already over when the test decided is kept but not counted.
-        Some(state) if !state.decided() => state.add(record),
+        Some(state) if !state.decided() => Ok(state.add(record)?),
         _ => Ok(()),
     }
 }
@@ -230,7 +234,7 @@ fn save(
 pub struct MatchTask<'a>(pub &'a MatchOptions);
 
 impl crate::games::GameTask for MatchTask<'_> {
-    type Output = Result<MatchReport, String>;
+    type Output = Result<MatchReport, MatchError>;
 
     fn run<G: ArenaGame>(self, start: G) -> Self::Output {
         run_match(&start, self.0)

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use super::error::MatchError;
 use super::stopping::SprtOptions;
 use crate::spec::{Kind, PlayerSpec};
 
@@ -30,25 +31,23 @@ pub struct MatchOptions {
 
 impl MatchOptions {
     /// Why these settings cannot make a match, if they cannot.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), MatchError> {
         let n = self.players.len();
         if n < 2 {
-            return Err("a match needs at least two players".into());
+            return Err(MatchError::TooFewPlayers);
         }
         if self.pairings.is_empty() {
-            return Err("the match has no pairings".into());
+            return Err(MatchError::NoPairings);
         }
         if self.concurrency == 0 {
-            return Err("--concurrency must be at least 1".into());
+            return Err(MatchError::NoConcurrency);
         }
         let human = self.players.iter().any(|p| p.kind == Kind::Human);
         if human && self.concurrency > 1 {
-            return Err("a match with a human player needs --concurrency 1".into());
+            return Err(MatchError::HumanConcurrency);
         }
         if self.sprt.is_some() && n != 2 {
-            return Err(
-                "--sprt tests the first player against the second: give exactly two".into(),
-            );
+            return Err(MatchError::SprtPlayers);
         }
         Ok(())
     }

@@ -3,9 +3,10 @@
 
 use std::collections::HashMap;
 
+use super::error::MatchError;
 use crate::formats::records::GameRecord;
 use crate::matches::schedule::pair_of;
-use crate::statistics::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtStatus};
+use crate::statistics::sprt::{DEFAULT_ERROR_RATE, Sprt, SprtError, SprtStatus};
 
 /// The test asked for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,13 +25,17 @@ pub struct SprtOptions {
 
 impl SprtOptions {
     /// Parses `elo0,elo1` or `elo0,elo1,alpha,beta`.
-    pub fn parse(text: &str, per_game: bool) -> Result<SprtOptions, String> {
+    pub fn parse(text: &str, per_game: bool) -> Result<SprtOptions, MatchError> {
+        let syntax = |why: String| MatchError::SprtSyntax {
+            text: text.into(),
+            why,
+        };
         let numbers: Result<Vec<f64>, _> = text.split(',').map(|s| s.trim().parse()).collect();
-        let numbers = numbers.map_err(|_| format!("--sprt {text}: expected numbers"))?;
+        let numbers = numbers.map_err(|_| syntax("expected numbers".into()))?;
         let (elo0, elo1, alpha, beta) = match numbers[..] {
             [e0, e1] => (e0, e1, DEFAULT_ERROR_RATE, DEFAULT_ERROR_RATE),
             [e0, e1, a, b] => (e0, e1, a, b),
-            _ => return Err(format!("--sprt {text}: expected elo0,elo1[,alpha,beta]")),
+            _ => return Err(syntax("expected elo0,elo1[,alpha,beta]".into())),
         };
         let options = SprtOptions {
             elo0,
@@ -39,7 +44,7 @@ impl SprtOptions {
             beta,
             per_game,
         };
-        Sprt::new(elo0, elo1, alpha, beta).map_err(|e| format!("--sprt {text}: {e}"))?;
+        Sprt::new(elo0, elo1, alpha, beta).map_err(|e| syntax(e.to_string()))?;
         Ok(options)
     }
 }
@@ -86,9 +91,9 @@ pub struct SprtState {
 
 impl SprtState {
     /// A fresh test for a match with `pairings` pairings.
-    pub fn new(options: &SprtOptions, pairings: usize) -> Result<SprtState, String> {
+    pub fn new(options: &SprtOptions, pairings: usize) -> Result<SprtState, SprtError> {
         let o = options;
-        let test = Sprt::new(o.elo0, o.elo1, o.alpha, o.beta).map_err(|e| e.to_string())?;
+        let test = Sprt::new(o.elo0, o.elo1, o.alpha, o.beta)?;
         Ok(SprtState {
             test,
             per_game: o.per_game,
@@ -98,7 +103,7 @@ impl SprtState {
     }
 
     /// Counts one finished game (`player_a` is the tested player).
-    pub fn add(&mut self, record: &GameRecord) -> Result<(), String> {
+    pub fn add(&mut self, record: &GameRecord) -> Result<(), SprtError> {
         let fed = if self.per_game {
             self.test.add_game(record.score_a)
         } else {
@@ -111,7 +116,7 @@ impl SprtState {
                 }
             }
         };
-        fed.map_err(|e| e.to_string())
+        fed
     }
 
     /// Whether H0 or H1 was accepted.

@@ -9,8 +9,10 @@ use std::sync::{Condvar, Mutex, MutexGuard};
 
 use rzero_engine::{Player, Status};
 
+use super::error::MatchError;
 use super::options::MatchOptions;
 use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
+use crate::formats::sgf::SgfError;
 use crate::games::ArenaGame;
 use crate::matches::openings::random_opening;
 use crate::matches::runner::{Ending, Loss, Played, play_game};
@@ -22,7 +24,7 @@ pub struct Finished {
     /// The record to append.
     pub record: GameRecord,
     /// The SGF text, or why it could not be written.
-    pub sgf: Option<Result<String, String>>,
+    pub sgf: Option<Result<String, SgfError>>,
 }
 
 /// The games left, handed out so that at most `limit` are played and not yet saved: a worker
@@ -92,7 +94,7 @@ type Seats<G> = HashMap<(usize, bool), Box<dyn Contestant<G>>>;
 
 /// Plays games until the queue is empty or `stop` is raised; a player that cannot be built
 /// stops the worker with an error message.
-pub fn work<G: ArenaGame>(cx: &Context<'_, G>, results: Sender<Result<Finished, String>>) {
+pub fn work<G: ArenaGame>(cx: &Context<'_, G>, results: Sender<Result<Finished, MatchError>>) {
     let mut seats: Seats<G> = HashMap::new();
     while let Some(job) = cx.gate.take(cx.stop) {
         let outcome = play_job(cx, &mut seats, &job);
@@ -112,7 +114,7 @@ fn play_job<G: ArenaGame>(
     cx: &Context<'_, G>,
     seats: &mut Seats<G>,
     job: &Job,
-) -> Result<Option<Finished>, String> {
+) -> Result<Option<Finished>, MatchError> {
     let keys = [(job.a, false), (job.b, job.a == job.b)];
     for key in keys {
         if let Entry::Vacant(slot) = seats.entry(key) {

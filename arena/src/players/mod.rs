@@ -6,6 +6,7 @@
 //! engine), taking moves back and starting a new seeded game.
 
 pub mod contestant;
+pub mod error;
 pub mod human;
 pub mod network;
 pub mod solver;
@@ -13,7 +14,7 @@ pub mod solver;
 use std::path::Path;
 use std::time::Duration;
 
-use rzero_engine::bot::{Bot, BotError, Decision, MctsBot, RandomBot};
+use rzero_engine::bot::{Bot, MctsBot, RandomBot};
 use rzero_engine::evaluators::RolloutEvaluator;
 use rzero_engine::network::InferenceNet;
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
@@ -24,10 +25,11 @@ use crate::games::ArenaGame;
 use crate::gtp::client::GtpPlayer;
 use crate::spec::{Kind, MCTS_SIMS, PlayerSpec, simulations};
 pub use contestant::{Contestant, Failure, Turn};
+pub use error::PlayerError;
 use network::{AzSettings, az_bot, load_network};
 
 /// Makes a fresh bot for games from a start position, with a seed and a time per move.
-type Factory<G> = Box<dyn FnMut(&G, u64, Option<Duration>) -> Result<Box<dyn Bot<G>>, String>>;
+type Factory<G> = Box<dyn FnMut(&G, u64, Option<Duration>) -> Result<Box<dyn Bot<G>>, PlayerError>>;
 
 /// A [`Bot`] as a contestant; rebuilt for every game so each game has its own seed.
 pub struct BotPlayer<G: Game> {
@@ -55,7 +57,8 @@ impl<G: Game> BotPlayer<G> {
 
     fn bot(&mut self) -> Result<&mut Box<dyn Bot<G>>, Failure> {
         if self.bot.is_none() {
-            let bot = (self.make)(&self.start, self.seed, self.time).map_err(Failure::Crash)?;
+            let made = (self.make)(&self.start, self.seed, self.time);
+            let bot = made.map_err(|e| Failure::Crash(e.to_string()))?;
             self.bot = Some(bot);
         }
         Ok(self.bot.as_mut().expect("just built"))
@@ -98,18 +101,21 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
 }
 
 /// The TD(0) table `path` names: the file, or the `td0.json` of a TD run directory.
-fn load_table<G: Game>(path: &Path) -> Result<ValueTable, String> {
+fn load_table<G: Game>(path: &Path) -> Result<ValueTable, PlayerError> {
     let file = if path.is_dir() {
         path.join(rzero_selfplay::td0::TABLE_FILE)
     } else {
         path.to_path_buf()
     };
-    ValueTable::load(&file, G::NAME).map(|(table, _)| table)
+    let (table, _) = ValueTable::load(&file, G::NAME).map_err(PlayerError::Table)?;
+    Ok(table)
 }
 
 /// Builds the player `spec` names for games like `start`: loads checkpoints, starts engines.
-/// The error is one line.
-pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Contestant<G>>, String> {
+pub fn build<G: ArenaGame>(
+    spec: &PlayerSpec,
+    start: &G,
+) -> Result<Box<dyn Contestant<G>>, PlayerError> {
     let time = spec.time;
     let make: Factory<G> = match &spec.kind {
         Kind::Random => Box::new(|_, seed, _| Ok(Box::new(RandomBot::new(seed)))),
@@ -127,7 +133,7 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
                     ..SearchConfig::uct(MCTS_SIMS)
                 };
                 let evaluator = RolloutEvaluator::new(rollouts, seed ^ 0x5eed);
-                let bot = MctsBot::new("mcts", config, evaluator).map_err(|e| e.to_string())?;
+                let bot = MctsBot::new("mcts", config, evaluator)?;
                 Ok(Box::new(bot) as Box<dyn Bot<G>>)
             })
         }
@@ -158,7 +164,7 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
         }
         Kind::Solver => {
             G::solver_bot(0)?;
-            Box::new(|_, seed, _| G::solver_bot(seed))
+            Box::new(|_, seed, _| Ok(G::solver_bot(seed)?))
         }
         Kind::Td { path } => {
             let table = load_table::<G>(path)?;
@@ -170,6 +176,6 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
         Kind::Human => return Ok(Box::new(human::Human::stdin(&spec.text))),
     };
     let mut player = BotPlayer::new(spec, start, make);
-    player.bot().map_err(|e| e.to_string())?;
+    player.bot()?;
     Ok(Box::new(player))
 }

@@ -13,40 +13,33 @@ use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
 use rzero_selfplay::rundir::RunDir;
 
+use super::error::PlayerError;
 use crate::spec::{AZ_SIMS, NetSearch, simulations};
 
 /// The checkpoint directory `path` names: itself, or a run directory's latest checkpoint.
-pub fn resolve_checkpoint(path: &Path) -> Result<PathBuf, String> {
+pub fn resolve_checkpoint(path: &Path) -> Result<PathBuf, PlayerError> {
     if path.join(META_FILE).is_file() {
         return Ok(path.to_path_buf());
     }
-    let run = RunDir::open(path).map_err(|_| {
-        format!(
-            "{} is neither a checkpoint (no {META_FILE}) nor a run directory",
-            path.display()
-        )
-    })?;
-    match run.latest_checkpoint().map_err(|e| e.to_string())? {
-        Some(dir) => Ok(dir),
-        None => Err(format!("run {} has no checkpoint yet", path.display())),
-    }
+    let run = RunDir::open(path).map_err(|_| PlayerError::NotACheckpoint(path.into()))?;
+    run.latest_checkpoint()?
+        .ok_or_else(|| PlayerError::NoCheckpoint(path.into()))
 }
 
 /// Loads the network of the checkpoint `path` names, checking that it plays `start`'s game
 /// and configuration.
-pub fn load_network<G: Game>(path: &Path, start: &G) -> Result<InferenceNet, String> {
+pub fn load_network<G: Game>(path: &Path, start: &G) -> Result<InferenceNet, PlayerError> {
     let dir = resolve_checkpoint(path)?;
-    let meta = checkpoint::read_meta(&dir).map_err(|e| e.to_string())?;
+    let meta = checkpoint::read_meta(&dir)?;
     if meta.game != G::NAME {
-        return Err(format!(
-            "checkpoint {} is for {}, not {}",
-            dir.display(),
-            meta.game,
-            G::NAME
-        ));
+        return Err(PlayerError::WrongGame {
+            dir,
+            found: meta.game,
+            wanted: G::NAME,
+        });
     }
     let device = Device::flex();
-    let (net, _) = checkpoint::load(&dir, start, &meta.net, &device).map_err(|e| e.to_string())?;
+    let (net, _) = checkpoint::load(&dir, start, &meta.net, &device)?;
     Ok(InferenceNet::from_net(&net, &device))
 }
 
@@ -76,13 +69,13 @@ pub fn az_bot<G: Game>(
     net: &InferenceNet,
     start: &G,
     settings: AzSettings,
-) -> Result<Box<dyn Bot<G>>, String> {
+) -> Result<Box<dyn Bot<G>>, PlayerError> {
     let options = EvalOptions {
         seed: settings.seed,
         symmetry: settings.symmetry,
         ..EvalOptions::default()
     };
-    let evaluator = NetEvaluator::new(net.clone(), start, options).map_err(|e| e.to_string())?;
+    let evaluator = NetEvaluator::new(net.clone(), start, options)?;
     if settings.sims == Some(0) {
         return Ok(Box::new(PolicyBot::new(evaluator)));
     }
@@ -112,7 +105,7 @@ pub fn az_bot<G: Game>(
     // misses a forced win or walks into a proven loss that its search has seen.
     config.solver = true;
     config.seed = settings.seed;
-    let bot = MctsBot::new("az", config, evaluator).map_err(|e| e.to_string())?;
+    let bot = MctsBot::new("az", config, evaluator)?;
     Ok(Box::new(bot))
 }
 

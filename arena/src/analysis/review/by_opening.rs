@@ -10,6 +10,7 @@ use rzero_selfplay::progress;
 
 use super::judge::Judged;
 use super::replay::{mover, name, replay};
+use crate::analysis::error::AnalysisError;
 use crate::formats::records::{GameRecord, Side};
 
 /// One player's games and points after openings of each class.
@@ -45,10 +46,10 @@ fn flip(class: Outcome) -> Outcome {
 fn solve_openings<G: Judged>(
     records: &[GameRecord],
     show_progress: bool,
-) -> Result<HashMap<&[String], Outcome>, String> {
+) -> Result<HashMap<&[String], Outcome>, AnalysisError> {
     let mut openings: Vec<&GameRecord> = records.iter().filter(|r| !r.opening.is_empty()).collect();
     if openings.is_empty() {
-        return Err("the games have no random opening plies (arena --openings N)".into());
+        return Err(AnalysisError::NoOpenings);
     }
     openings.sort_by(|a, b| a.opening.cmp(&b.opening));
     openings.dedup_by(|a, b| a.opening == b.opening);
@@ -66,7 +67,7 @@ fn solve_openings<G: Judged>(
             bar.inc(1);
             Ok((record.opening.as_slice(), class))
         })
-        .collect::<Result<_, String>>();
+        .collect::<Result<_, AnalysisError>>();
     bar.finish_and_clear();
     solved
 }
@@ -76,7 +77,7 @@ fn solve_openings<G: Judged>(
 pub fn split<G: Judged>(
     records: &[GameRecord],
     show_progress: bool,
-) -> Result<Vec<OpeningSplit>, String> {
+) -> Result<Vec<OpeningSplit>, AnalysisError> {
     let classes = solve_openings::<G>(records, show_progress)?;
     let mut splits: Vec<OpeningSplit> = Vec::new();
     for record in records.iter().filter(|r| !r.opening.is_empty()) {

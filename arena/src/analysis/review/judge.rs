@@ -1,6 +1,6 @@
 //! The perfect judges of `arena review`: minimax for tic-tac-toe, the solver for connect-four.
 
-use rzero_engine::minimax::Minimax;
+use rzero_engine::minimax::{Minimax, MinimaxError};
 use rzero_engine::{Action, Game};
 use rzero_games::connect4::{Connect4, Outcome, Solver};
 use rzero_games::tictactoe::TicTacToe;
@@ -17,10 +17,10 @@ pub trait Judged: Game + Default {
     fn move_outcomes(
         judge: &mut Self::Judge,
         position: &Self,
-    ) -> Result<Vec<(Action, Outcome)>, String>;
+    ) -> Result<Vec<(Action, Outcome)>, MinimaxError>;
 
     /// The outcome class of `position` for its side to move.
-    fn outcome(judge: &mut Self::Judge, position: &Self) -> Result<Outcome, String>;
+    fn outcome(judge: &mut Self::Judge, position: &Self) -> Result<Outcome, MinimaxError>;
 }
 
 impl Judged for TicTacToe {
@@ -33,16 +33,16 @@ impl Judged for TicTacToe {
     fn move_outcomes(
         judge: &mut Self::Judge,
         position: &Self,
-    ) -> Result<Vec<(Action, Outcome)>, String> {
-        let values = judge.action_values(position).map_err(|e| e.to_string())?;
+    ) -> Result<Vec<(Action, Outcome)>, MinimaxError> {
+        let values = judge.action_values(position)?;
         Ok(values
             .into_iter()
             .map(|(a, v)| (a, Outcome::of_score(v as i32)))
             .collect())
     }
 
-    fn outcome(judge: &mut Self::Judge, position: &Self) -> Result<Outcome, String> {
-        let value = judge.value(position).map_err(|e| e.to_string())?;
+    fn outcome(judge: &mut Self::Judge, position: &Self) -> Result<Outcome, MinimaxError> {
+        let value = judge.value(position)?;
         Ok(Outcome::of_score(value as i32))
     }
 }
@@ -57,12 +57,12 @@ impl Judged for Connect4 {
     fn move_outcomes(
         judge: &mut Solver,
         position: &Self,
-    ) -> Result<Vec<(Action, Outcome)>, String> {
+    ) -> Result<Vec<(Action, Outcome)>, MinimaxError> {
         let columns = judge.outcome_columns(position).into_iter().enumerate();
         Ok(columns.filter_map(|(c, o)| o.map(|o| (c, o))).collect())
     }
 
-    fn outcome(judge: &mut Solver, position: &Self) -> Result<Outcome, String> {
+    fn outcome(judge: &mut Solver, position: &Self) -> Result<Outcome, MinimaxError> {
         Ok(judge.solve_outcome(position))
     }
 }

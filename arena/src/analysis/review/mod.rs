@@ -21,11 +21,12 @@ use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::progress;
 use statrs::statistics::{Data, Median};
 
+use crate::analysis::error::AnalysisError;
 use crate::formats::records::{GameRecord, Side};
 
 pub use by_opening::{OpeningSplit, split_report};
 pub use judge::Judged;
-use replay::{mover, name, parse_move, replay};
+use replay::{mover, name, parse_move};
 
 /// A move that gave up a win or a draw.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -59,7 +60,7 @@ fn review_game<G: Judged>(
     judge: &mut G::Judge,
     record: &GameRecord,
     from_ply: usize,
-) -> Result<GameReview, String> {
+) -> Result<GameReview, AnalysisError> {
     let mut game = G::default();
     let mut review = GameReview::default();
     // After a move that keeps a win, every reply loses: the judge need not look.
@@ -105,7 +106,7 @@ fn judge_move<G: Judged>(
     judge: &mut G::Judge,
     game: &G,
     action: Action,
-) -> Result<Verdict, String> {
+) -> Result<Verdict, AnalysisError> {
     let outcomes = G::move_outcomes(judge, game)?;
     let kept = outcomes.iter().map(|m| m.1).max().unwrap_or(Outcome::Loss);
     let got = outcomes
@@ -166,7 +167,7 @@ pub fn review<G: Judged>(
     records: &[GameRecord],
     from_ply: usize,
     show_progress: bool,
-) -> Result<Review, String> {
+) -> Result<Review, AnalysisError> {
     let bar = progress::bar(
         records.len() as u64,
         show_progress,
@@ -180,7 +181,7 @@ pub fn review<G: Judged>(
             bar.inc(1);
             r
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, AnalysisError>>()?;
     bar.finish_and_clear();
     Ok(tally(records, games))
 }
@@ -290,7 +291,7 @@ pub fn review_records(
     records: &[GameRecord],
     from_ply: Option<usize>,
     show_progress: bool,
-) -> Result<Review, String> {
+) -> Result<Review, AnalysisError> {
     let skip = |default: usize| from_ply.unwrap_or(default).max(1) - 1;
     match solved_game(records)? {
         SolvedGame::TicTacToe => review::<TicTacToe>(records, skip(1), show_progress),
@@ -304,7 +305,7 @@ pub fn review_records(
 pub fn split_records(
     records: &[GameRecord],
     show_progress: bool,
-) -> Result<Vec<OpeningSplit>, String> {
+) -> Result<Vec<OpeningSplit>, AnalysisError> {
     match solved_game(records)? {
         SolvedGame::TicTacToe => by_opening::split::<TicTacToe>(records, show_progress),
         SolvedGame::Connect4 => by_opening::split::<Connect4>(records, show_progress),
@@ -318,16 +319,14 @@ enum SolvedGame {
 }
 
 /// The one solved game that all of `records` are of.
-fn solved_game(records: &[GameRecord]) -> Result<SolvedGame, String> {
-    let game = &records.first().ok_or("the results hold no games")?.game;
+fn solved_game(records: &[GameRecord]) -> Result<SolvedGame, AnalysisError> {
+    let game = &records.first().ok_or(AnalysisError::NoGames)?.game;
     if let Some(other) = records.iter().find(|r| &r.game != game) {
-        return Err(format!("the results mix games: {game} and {}", other.game));
+        return Err(AnalysisError::MixedGames(game.clone(), other.game.clone()));
     }
     match game.as_str() {
         TicTacToe::NAME => Ok(SolvedGame::TicTacToe),
         Connect4::NAME => Ok(SolvedGame::Connect4),
-        other => Err(format!(
-            "review needs a solved game: tictactoe or connect4, not {other}"
-        )),
+        other => Err(AnalysisError::NoJudge(other.into())),
     }
 }

@@ -2,6 +2,7 @@
 
 use rzero_engine::{Action, Game};
 
+use crate::analysis::error::AnalysisError;
 use crate::formats::records::{GameRecord, Side};
 
 /// The mover of the 0-based `ply` of `record`.
@@ -25,23 +26,32 @@ pub(super) fn parse_move<G: Game>(
     game: &G,
     record: &GameRecord,
     ply: usize,
-) -> Result<Action, String> {
+) -> Result<Action, AnalysisError> {
     let (id, index, text) = (&record.match_id, record.game_index, &record.moves[ply]);
-    let where_ = format!("{id} game {index} ply {}", ply + 1);
+    let at = format!("{id} game {index} ply {}", ply + 1);
     if game.status().is_over() {
-        return Err(format!("{where_}: move after the end of the game"));
+        return Err(AnalysisError::AfterEnd { at });
     }
     let action = game
         .parse_action(text)
-        .map_err(|e| format!("{where_}: {e}"))?;
+        .map_err(|source| AnalysisError::Notation {
+            at: at.clone(),
+            source,
+        })?;
     match game.is_legal(action) {
         true => Ok(action),
-        false => Err(format!("{where_}: illegal move {text}")),
+        false => Err(AnalysisError::Illegal {
+            at,
+            text: text.clone(),
+        }),
     }
 }
 
 /// The position after the first `plies` moves of `record`.
-pub(super) fn replay<G: Game + Default>(record: &GameRecord, plies: usize) -> Result<G, String> {
+pub(super) fn replay<G: Game + Default>(
+    record: &GameRecord,
+    plies: usize,
+) -> Result<G, AnalysisError> {
     let mut game = G::default();
     for ply in 0..plies.min(record.moves.len()) {
         game.play(parse_move(&game, record, ply)?);
