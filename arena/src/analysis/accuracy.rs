@@ -4,55 +4,26 @@
 //! loss for the side to move), so any of several winning moves counts. Tic-tac-toe is judged on
 //! all 4,520 reachable non-terminal positions (minimax); connect-four on Pons' six benchmark
 //! sets (compiled in from `data/connect4/`), with the outcome-preserving moves found by the solver.
+//! The positions and their judges are the games' [`rzero_engine::oracle::Oracle`]s.
 
 use std::path::Path;
 
-use rayon::prelude::*;
-use rzero_engine::Action;
-use rzero_engine::minimax::Minimax;
+use rzero_engine::oracle::{self, problem_set};
+use rzero_engine::report::progress;
+use rzero_games::connect4::Connect4;
 use rzero_games::connect4::pons::{PonsSet, SETS};
-use rzero_games::connect4::{Connect4, Solver};
 use rzero_games::tictactoe::TicTacToe;
-use rzero_selfplay::evaluate::reachable;
-use rzero_selfplay::progress;
 
 use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
 use crate::players::{Turn, build};
 use crate::spec::PlayerSpec;
 
-/// A position and every optimal move in it.
-#[derive(Clone, Debug)]
-pub struct Problem<G> {
-    /// The position.
-    pub position: G,
-    /// The moves that keep its outcome class.
-    pub optimal: Vec<Action>,
-}
-
-/// Named solved positions.
-#[derive(Clone, Debug)]
-pub struct ProblemSet<G> {
-    /// The set's name (`all`, or Pons' file name and label).
-    pub name: String,
-    /// Its positions.
-    pub problems: Vec<Problem<G>>,
-}
+pub use rzero_engine::oracle::{Problem, ProblemSet};
 
 /// Every reachable non-terminal tic-tac-toe position with its minimax-optimal moves.
 pub fn tictactoe_set() -> Result<ProblemSet<TicTacToe>, AnalysisError> {
-    let mut solver = Minimax::new();
-    let problems = reachable(&TicTacToe::default())
-        .into_iter()
-        .map(|position| {
-            let optimal = solver.best_actions(&position)?;
-            Ok(Problem { position, optimal })
-        })
-        .collect::<Result<_, AnalysisError>>()?;
-    Ok(ProblemSet {
-        name: "all".into(),
-        problems,
-    })
+    Ok(problem_set("all", None)?)
 }
 
 /// The first `limit` positions of Pons' set `set` (compiled in, or read from `data`), solved
@@ -67,17 +38,8 @@ pub fn connect4_set(
         None => set.positions(),
     }?;
     positions.truncate(limit);
-    let problems = positions
-        .into_par_iter()
-        .map_init(Solver::new, |solver, p| Problem {
-            optimal: solver.outcome_actions(&p.game),
-            position: p.game,
-        })
-        .collect();
-    Ok(ProblemSet {
-        name: set.title(),
-        problems,
-    })
+    let games = positions.into_iter().map(|p| p.game).collect();
+    Ok(oracle::solve(set.title(), games)?)
 }
 
 /// Pons' sets named in `names` (all six, easiest first, when empty), the first `positions` of

@@ -7,15 +7,16 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::builder::RangedU64ValueParser;
 use rayon::prelude::*;
 use rzero_engine::atomic;
-use rzero_selfplay::metrics::IterationMetrics;
-use rzero_selfplay::plot::line_chart;
-use rzero_selfplay::progress;
-use rzero_selfplay::rundir::RunDir;
+use rzero_engine::report::plot::line_chart;
+use rzero_engine::report::progress;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
+use rzero_engine::run::metrics::IterationMetrics;
 
 use crate::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
-use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
 use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
 use crate::spec::PlayerSpec;
@@ -26,7 +27,7 @@ pub struct CurveOptions {
     /// The run directory (tic-tac-toe or connect-four).
     pub run: PathBuf,
     /// Measure every N-th checkpoint only (the latest always).
-    #[arg(long, default_value_t = 1, value_parser = checkpoints::every_parser())]
+    #[arg(long, default_value_t = 1, value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
     pub every: usize,
     /// Simulations per move of the searching player (the raw policy is always measured too).
     #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(1..))]

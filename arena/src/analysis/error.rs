@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use rzero_engine::NotationError;
 use rzero_engine::minimax::MinimaxError;
-use rzero_engine::network::NetError;
+use rzero_engine::oracle::OracleError;
 use rzero_games::connect4::pons::PonsError;
 
 use crate::formats::ratings::RatingsError;
@@ -16,19 +16,16 @@ use crate::spec::SpecError;
 /// Why `accuracy`, `curve`, `ladder` or `review` stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum AnalysisError {
-    /// A run directory that cannot be opened.
+    /// A run directory that cannot be opened, or its checkpoints listed.
     #[error(transparent)]
-    Run(#[from] rzero_selfplay::rundir::RunDirError),
+    Run(#[from] rzero_engine::run::RunDirError),
     /// A run's metrics that cannot be read.
     #[error(transparent)]
-    Metrics(#[from] rzero_selfplay::metrics::MetricsError),
+    Metrics(#[from] rzero_engine::run::metrics::MetricsError),
     /// A chart that cannot be drawn.
     #[error(transparent)]
-    Plot(#[from] rzero_selfplay::plot::PlotError),
-    /// A checkpoint whose metadata does not read.
-    #[error(transparent)]
-    Checkpoint(#[from] NetError),
-    /// A folder that cannot be listed or made.
+    Plot(#[from] rzero_engine::report::plot::PlotError),
+    /// A folder that cannot be made.
     #[error("{}: {source}", path.display())]
     Folder {
         /// The folder.
@@ -44,9 +41,6 @@ pub enum AnalysisError {
         /// Why.
         source: std::io::Error,
     },
-    /// A run without checkpoints.
-    #[error("{} holds no checkpoints yet", .0.display())]
-    NoCheckpoints(PathBuf),
     /// A run of a game without solved positions.
     #[error("{}: {game} has no solved positions (curves need tictactoe or connect4)", run.display())]
     Unsolved {
@@ -61,6 +55,9 @@ pub enum AnalysisError {
     /// The exact solver refused a position.
     #[error(transparent)]
     Minimax(#[from] MinimaxError),
+    /// Solved positions that could not be had.
+    #[error(transparent)]
+    Oracle(#[from] OracleError),
     /// A set of no positions.
     #[error("the set is empty")]
     EmptySet,

@@ -9,11 +9,12 @@
 
 use std::path::PathBuf;
 
-use rzero_selfplay::metrics::IterationMetrics;
-use rzero_selfplay::plot::plot_records;
-use rzero_selfplay::rundir::RunDir;
+use clap::builder::RangedU64ValueParser;
+use rzero_engine::report::plot::plot_records;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
+use rzero_engine::run::metrics::IterationMetrics;
 
-use crate::analysis::checkpoints::{self, Checkpoint, every_nth};
 use crate::analysis::error::AnalysisError;
 use crate::formats::ratings::{rate, ratings_table};
 use crate::games::GameChoice;
@@ -41,7 +42,7 @@ pub struct LadderOptions {
     #[arg(long, default_value_t = 1)]
     pub concurrency: usize,
     /// Rate every N-th checkpoint only (in iteration order; the latest always).
-    #[arg(long, default_value_t = 1, value_parser = checkpoints::every_parser())]
+    #[arg(long, default_value_t = 1, value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
     pub every: usize,
     /// Show a progress bar.
     #[arg(skip = true)]

@@ -10,11 +10,11 @@ use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::{Duration, Instant};
 
 use rzero_engine::bot::Decision;
+use rzero_engine::contest::{Contestant, Failure, Turn};
 use rzero_engine::{Action, Game};
 
 use super::protocol::{Reply, color_name, parse_reply};
 use crate::games::ArenaGame;
-use crate::players::contestant::{Contestant, Failure, Turn};
 
 /// Deadline of commands other than move generation.
 const COMMAND_TIMEOUT: Duration = Duration::from_secs(30);

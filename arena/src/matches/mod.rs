@@ -4,14 +4,12 @@
 //!
 //! - [`schedule`]: which games a match has: pairings, colours, openings, game numbers;
 //! - [`openings`]: random openings, the same for both games of a pair;
-//! - [`runner`]: one game between two contestants;
 //! - [`worker`]: the threads that play;
 //! - [`stopping`]: the SPRT settings and its running state.
 
 pub mod error;
 pub mod openings;
 pub mod options;
-pub mod runner;
 pub mod schedule;
 pub mod stopping;
 pub mod worker;

@@ -7,6 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::{Condvar, Mutex, MutexGuard};
 
+use rzero_engine::contest::{Ending, Loss, Played, play_game};
 use rzero_engine::{Player, Status};
 
 use super::error::MatchError;
@@ -15,7 +16,6 @@ use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
 use crate::formats::sgf::SgfError;
 use crate::games::ArenaGame;
 use crate::matches::openings::random_opening;
-use crate::matches::runner::{Ending, Loss, Played, play_game};
 use crate::matches::schedule::{Job, mix};
 use crate::players::{Contestant, build};
 

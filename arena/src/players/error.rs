@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
+use rzero_engine::contest::Failure;
 use rzero_engine::network::NetError;
 use rzero_engine::network::checkpoint::META_FILE;
 use rzero_engine::search::SearchError;
 
-use super::contestant::Failure;
 use crate::games::GameError;
 
 /// Why the player a spec names cannot be built.
@@ -17,7 +17,7 @@ pub enum PlayerError {
     NotACheckpoint(PathBuf),
     /// A run directory that cannot be read.
     #[error(transparent)]
-    Run(#[from] rzero_selfplay::rundir::RunDirError),
+    Run(#[from] rzero_engine::run::RunDirError),
     /// A run without checkpoints.
     #[error("run {} has no checkpoint yet", .0.display())]
     NoCheckpoint(PathBuf),

@@ -5,7 +5,6 @@
 //! person, and adds what a match needs beyond choosing moves: resigning, failing (a crashed
 //! engine), taking moves back and starting a new seeded game.
 
-pub mod contestant;
 pub mod error;
 pub mod human;
 pub mod network;
@@ -24,9 +23,9 @@ use rzero_engine::{Action, Game};
 use crate::games::ArenaGame;
 use crate::gtp::client::GtpPlayer;
 use crate::spec::{Kind, MCTS_SIMS, PlayerSpec, simulations};
-pub use contestant::{Contestant, Failure, Turn};
 pub use error::PlayerError;
 use network::{AzSettings, az_bot, load_network};
+pub use rzero_engine::contest::{Contestant, Failure, Turn};
 
 /// Makes a fresh bot for games from a start position, with a seed and a time per move.
 type Factory<G> = Box<dyn FnMut(&G, u64, Option<Duration>) -> Result<Box<dyn Bot<G>>, PlayerError>>;
@@ -103,7 +102,7 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
 /// The TD(0) table `path` names: the file, or the `td0.json` of a TD run directory.
 fn load_table<G: Game>(path: &Path) -> Result<ValueTable, PlayerError> {
     let file = if path.is_dir() {
-        path.join(rzero_selfplay::td0::TABLE_FILE)
+        path.join(rzero_engine::td::TABLE_FILE)
     } else {
         path.to_path_buf()
     };

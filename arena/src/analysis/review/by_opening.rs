@@ -5,8 +5,8 @@
 use std::collections::HashMap;
 
 use rayon::prelude::*;
+use rzero_engine::report::progress;
 use rzero_games::connect4::Outcome;
-use rzero_selfplay::progress;
 
 use super::judge::Judged;
 use super::replay::{mover, name, replay};

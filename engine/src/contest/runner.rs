@@ -5,20 +5,23 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use rzero_engine::{Action, Game, Player, Status};
-
-use crate::players::contestant::{Contestant, Failure, Turn};
+use super::{Contestant, Failure, Turn};
+use crate::game::{Action, Game, Player, Status};
 
 /// Why a player lost before the rules ended the game.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum Loss {
     /// It sent this illegal move.
+    #[error("illegal move {0}")]
     Illegal(String),
     /// It failed so.
+    #[error("{0}")]
     Crash(String),
     /// It ran out of time.
+    #[error("no answer in time")]
     Timeout,
     /// It resigned.
+    #[error("resigned")]
     Resign,
 }
 

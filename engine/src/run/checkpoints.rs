@@ -1,12 +1,11 @@
-//! The checkpoints of a self-play run, as the ladder and the accuracy curve choose them.
+//! The checkpoints of a run, listed with their metadata, and picked by stride (as the arena's
+//! ladder and accuracy curve choose them).
 
 use std::path::{Path, PathBuf};
 
-use rzero_engine::network::checkpoint::{CheckpointMeta, read_meta};
-use rzero_selfplay::metrics::{self, IterationMetrics};
-use rzero_selfplay::rundir::RunDir;
-
-use crate::analysis::error::AnalysisError;
+use super::metrics::{self, IterationMetrics, MetricsError};
+use super::{RunDir, RunDirError, io_err};
+use crate::network::checkpoint::{CheckpointMeta, read_meta};
 
 /// A checkpoint of a run.
 #[derive(Clone, Debug)]
@@ -19,11 +18,8 @@ pub struct Checkpoint {
 
 /// Every checkpoint directory (with its metadata) under `dir`, in name (= iteration) order;
 /// an error if there is none.
-pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, AnalysisError> {
-    let entries = std::fs::read_dir(dir).map_err(|source| AnalysisError::Folder {
-        path: dir.into(),
-        source,
-    })?;
+pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, RunDirError> {
+    let entries = std::fs::read_dir(dir).map_err(io_err(dir))?;
     let mut dirs: Vec<PathBuf> = entries
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("meta.json").is_file())
@@ -34,7 +30,7 @@ pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, AnalysisError> {
         .collect();
     dirs.sort();
     if dirs.is_empty() {
-        return Err(AnalysisError::NoCheckpoints(dir.into()));
+        return Err(RunDirError::NoCheckpoints(dir.to_owned()));
     }
     dirs.into_iter()
         .map(|dir| {
@@ -42,11 +38,6 @@ pub fn list(dir: &Path) -> Result<Vec<Checkpoint>, AnalysisError> {
             Ok(Checkpoint { dir, meta })
         })
         .collect()
-}
-
-/// The parser of `--every N`: 1 or more.
-pub fn every_parser() -> clap::builder::RangedU64ValueParser<usize> {
-    clap::builder::RangedU64ValueParser::new().range(1..)
 }
 
 /// Every `n`-th of `items` from the first, and the last one (a run's newest checkpoint).
@@ -66,7 +57,7 @@ pub fn every_nth<T>(items: Vec<T>, n: usize) -> Vec<T> {
 pub fn metrics_of(
     run: &RunDir,
     checkpoints: &[Checkpoint],
-) -> Result<Vec<IterationMetrics>, AnalysisError> {
+) -> Result<Vec<IterationMetrics>, MetricsError> {
     let records = metrics::read(&run.metrics_jsonl())?;
     Ok(checkpoints
         .iter()

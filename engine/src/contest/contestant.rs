@@ -1,12 +1,10 @@
-//! What every player is to a match, `play` and the GTP server: a [`Contestant`] taking
-//! [`Turn`]s, or failing with a [`Failure`].
-//!
-//! Below [`crate::players`]'s builder and [`crate::gtp::client`], so both can use it.
+//! What sits at a board: a player that may also resign, fail, take moves back and start a new
+//! seeded game.
 
 use std::time::Duration;
 
-use rzero_engine::bot::{BotError, Decision};
-use rzero_engine::{Action, Game};
+use crate::bot::{Bot, BotError, Decision};
+use crate::game::{Action, Game};
 
 /// What a player does on its turn.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,7 +37,7 @@ impl From<BotError> for Failure {
 
 /// Anything that takes part in games.
 pub trait Contestant<G: Game> {
-    /// Its name (the spec it was built from).
+    /// Its name.
     fn name(&self) -> String;
     /// A new game starts from `start`; `seed` seeds this game's random choices.
     fn new_game(&mut self, start: &G, seed: u64) -> Result<(), Failure>;
@@ -56,5 +54,35 @@ pub trait Contestant<G: Game> {
     /// Thinking time per move from now on (GTP time control); `None` restores its own.
     fn set_move_time(&mut self, time: Option<Duration>) {
         let _ = time;
+    }
+}
+
+/// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a
+/// take-back resets it, and it keeps its own seed (a bot rebuilt per game for a seed is the
+/// arena's `BotPlayer`).
+pub struct BotSeat<'a, G: Game>(pub &'a mut dyn Bot<G>);
+
+impl<G: Game> Contestant<G> for BotSeat<'_, G> {
+    fn name(&self) -> String {
+        self.0.name()
+    }
+
+    fn new_game(&mut self, _start: &G, _seed: u64) -> Result<(), Failure> {
+        self.0.reset();
+        Ok(())
+    }
+
+    fn turn(&mut self, game: &G) -> Result<Turn, Failure> {
+        Ok(Turn::Play(self.0.choose(game)?))
+    }
+
+    fn observe(&mut self, game: &G, action: Action) -> Result<(), Failure> {
+        self.0.observe(game, action);
+        Ok(())
+    }
+
+    fn undo(&mut self, _plies: usize) -> Result<(), Failure> {
+        self.0.reset();
+        Ok(())
     }
 }
