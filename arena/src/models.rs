@@ -1,19 +1,9 @@
 //! Networks shipped inside the binaries, and the default opponent of `play`.
 //!
-//! Each model's directory also holds its training config, metrics and model card. To add one: copy its checkpoint directory
-//! (`meta.json` and `model.safetensors`) to `arena/models/NAME/` and add an entry to [`MODELS`],
-//! strongest first for its game:
-//!
-//! ```text
-//! ShippedModel {
-//!     game: "connect4",
-//!     size: 7,
-//!     name: "NAME",
-//!     meta: include_bytes!("../models/NAME/meta.json"),
-//!     weights: include_bytes!("../models/NAME/model.safetensors"),
-//!     options: "sims=400",
-//! },
-//! ```
+//! Each model's directory also holds its training config, metrics and model card. To add one:
+//! copy its checkpoint directory (`meta.json` and `model.safetensors`) to `arena/models/NAME/`
+//! and add `shipped!("GAME", BOARD_SIZE, "NAME", "AZ_OPTIONS")` to [`MODELS`], strongest first
+//! for its game.
 //!
 //! At run time the files are unpacked once into the temporary directory and loaded like any
 //! checkpoint, with the same game and weight-hash checks.
@@ -23,6 +13,16 @@ use std::path::PathBuf;
 use rzero_engine::network::checkpoint::{META_FILE, WEIGHTS_FILE, fnv1a};
 
 use crate::games::GameChoice;
+
+/// Why a shipped model could not be written out.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot unpack model {name}: {source}")]
+pub struct UnpackError {
+    /// The model's name.
+    pub name: &'static str,
+    /// Why.
+    pub source: std::io::Error,
+}
 
 /// A checkpoint compiled into the binary.
 #[derive(Clone, Copy, Debug)]
@@ -41,34 +41,27 @@ pub struct ShippedModel {
     pub options: &'static str,
 }
 
+/// The model whose checkpoint is `arena/models/$dir/`, compiled in.
+macro_rules! shipped {
+    ($game:literal, $size:literal, $dir:literal, $options:literal) => {
+        ShippedModel {
+            game: $game,
+            size: $size,
+            name: $dir,
+            meta: include_bytes!(concat!("../models/", $dir, "/meta.json")),
+            weights: include_bytes!(concat!("../models/", $dir, "/model.safetensors")),
+            options: $options,
+        }
+    };
+}
+
 /// The shipped models, strongest first within each game.
 pub const MODELS: &[ShippedModel] = &[
-    ShippedModel {
-        game: "tictactoe",
-        size: 3,
-        name: "tictactoe",
-        meta: include_bytes!("../models/tictactoe/meta.json"),
-        weights: include_bytes!("../models/tictactoe/model.safetensors"),
-        options: "sims=400",
-    },
-    ShippedModel {
-        game: "connect4",
-        size: 7,
-        name: "connect4",
-        meta: include_bytes!("../models/connect4/meta.json"),
-        weights: include_bytes!("../models/connect4/model.safetensors"),
-        // c4l. Averaging over the mirror: c4g scored 98.0% instead of 90.5% with it against 10x
-        // UCT at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
-        options: "sims=10000,sym=average",
-    },
-    ShippedModel {
-        game: "go",
-        size: 7,
-        name: "go7",
-        meta: include_bytes!("../models/go7/meta.json"),
-        weights: include_bytes!("../models/go7/model.safetensors"),
-        options: "sims=3200",
-    },
+    shipped!("tictactoe", 3, "tictactoe", "sims=400"),
+    // c4l. Averaging over the mirror: c4g scored 98.0% instead of 90.5% with it against 10x UCT
+    // at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
+    shipped!("connect4", 7, "connect4", "sims=10000,sym=average"),
+    shipped!("go", 7, "go7", "sims=3200"),
 ];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no
@@ -84,10 +77,13 @@ pub fn strongest(game: &GameChoice) -> Option<&'static ShippedModel> {
 
 /// Writes `model`'s files into a directory of the temporary folder (once per weights hash)
 /// and returns it.
-pub fn unpack(model: &ShippedModel) -> Result<PathBuf, String> {
+pub fn unpack(model: &ShippedModel) -> Result<PathBuf, UnpackError> {
     let hash = fnv1a(model.weights);
     let dir = std::env::temp_dir().join(format!("rzero-model-{}-{hash:016x}", model.name));
-    let fail = |e: std::io::Error| format!("cannot unpack model {}: {e}", model.name);
+    let fail = |source| UnpackError {
+        name: model.name,
+        source,
+    };
     std::fs::create_dir_all(&dir).map_err(fail)?;
     for (file, bytes) in [(META_FILE, model.meta), (WEIGHTS_FILE, model.weights)] {
         let path = dir.join(file);
@@ -101,7 +97,7 @@ pub fn unpack(model: &ShippedModel) -> Result<PathBuf, String> {
 
 /// The spec of the strongest player `play` offers for `game`: the strongest shipped model, else
 /// perfect play where it is instant (tic-tac-toe), else rollout UCT at about a second a move.
-pub fn default_player(game: &GameChoice) -> Result<String, String> {
+pub fn default_player(game: &GameChoice) -> Result<String, UnpackError> {
     if let Some(model) = strongest(game) {
         let dir = unpack(model)?;
         return Ok(format!("az:{}:{}", dir.display(), model.options));

@@ -2,9 +2,15 @@
 //! results file at once, an interrupted match resumed where it stopped, optionally stopped
 //! early by an SPRT.
 //!
+//! - [`schedule`]: which games a match has: pairings, colours, openings, game numbers;
+//! - [`openings`]: random openings, the same for both games of a pair;
 //! - [`worker`]: the threads that play;
 //! - [`stopping`]: the SPRT settings and its running state.
 
+pub mod error;
+pub mod openings;
+pub mod options;
+pub mod schedule;
 pub mod stopping;
 pub mod worker;
 
@@ -17,36 +23,15 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rzero_engine::Game;
 use rzero_engine::network::checkpoint::fnv1a;
 
+use crate::formats::records::{self, GameRecord, RecordError, completed_indices};
 use crate::games::ArenaGame;
+use crate::matches::schedule::{Job, jobs};
 use crate::players::build;
-use crate::records::{self, GameRecord, completed_indices};
-use crate::schedule::{Job, jobs};
-use crate::spec::{Kind, PlayerSpec};
+use crate::spec::Kind;
+pub use error::MatchError;
+pub use options::MatchOptions;
 pub use stopping::{SprtOptions, SprtReport, SprtState};
 use worker::{Context, Finished, Gate, work};
-
-/// Everything that defines a match.
-#[derive(Clone, Debug)]
-pub struct MatchOptions {
-    /// The players.
-    pub players: Vec<PlayerSpec>,
-    /// Who plays whom (indices into `players`).
-    pub pairings: Vec<(usize, usize)>,
-    /// Games per pairing (the cap, with an SPRT).
-    pub games: u64,
-    /// Random plies opening each pair of games.
-    pub openings: usize,
-    /// Games played at once.
-    pub concurrency: usize,
-    /// Stop early when this test decides (two players only).
-    pub sprt: Option<SprtOptions>,
-    /// The results file (JSON lines), appended to.
-    pub out: PathBuf,
-    /// Seed of the openings.
-    pub seed: u64,
-    /// Show a progress bar on stderr (when it is a terminal).
-    pub progress: bool,
-}
 
 /// What a match did.
 #[derive(Clone, Debug)]
@@ -63,9 +48,12 @@ pub struct MatchReport {
     pub records: Vec<GameRecord>,
 }
 
-/// Plays the match from `start` and returns what happened; errors are one line.
-pub fn run_match<G: ArenaGame>(start: &G, options: &MatchOptions) -> Result<MatchReport, String> {
-    check(options)?;
+/// Plays the match from `start` and returns what happened.
+pub fn run_match<G: ArenaGame>(
+    start: &G,
+    options: &MatchOptions,
+) -> Result<MatchReport, MatchError> {
+    options.check()?;
     for (i, spec) in options.players.iter().enumerate() {
         if !options.players[..i].contains(spec) && !matches!(spec.kind, Kind::Human) {
             build(spec, start)?;
@@ -108,27 +96,6 @@ pub fn run_match<G: ArenaGame>(start: &G, options: &MatchOptions) -> Result<Matc
     })
 }
 
-fn check(options: &MatchOptions) -> Result<(), String> {
-    let n = options.players.len();
-    if n < 2 {
-        return Err("a match needs at least two players".into());
-    }
-    if options.pairings.is_empty() {
-        return Err("the match has no pairings".into());
-    }
-    if options.concurrency == 0 {
-        return Err("--concurrency must be at least 1".into());
-    }
-    let human = options.players.iter().any(|p| p.kind == Kind::Human);
-    if human && options.concurrency > 1 {
-        return Err("a match with a human player needs --concurrency 1".into());
-    }
-    if options.sprt.is_some() && n != 2 {
-        return Err("--sprt tests the first player against the second: give exactly two".into());
-    }
-    Ok(())
-}
-
 /// A stable id of the match from what defines its games (not from the number of games, so a
 /// match can be extended).
 pub fn match_id<G: Game>(start: &G, options: &MatchOptions) -> String {
@@ -146,11 +113,11 @@ pub fn match_id<G: Game>(start: &G, options: &MatchOptions) -> String {
 }
 
 /// The records of `path`, none if it does not exist; a cut-off last line is reported.
-pub fn read_records(path: &Path) -> Result<Vec<GameRecord>, String> {
+pub fn read_records(path: &Path) -> Result<Vec<GameRecord>, RecordError> {
     if !path.exists() {
         return Ok(Vec::new());
     }
-    let report = records::read_all(path).map_err(|e| e.to_string())?;
+    let report = records::read_all(path)?;
     for file in &report.truncated {
         eprintln!("arena: {}: skipped an unfinished last line", file.display());
     }
@@ -188,7 +155,7 @@ fn play_all<G: ArenaGame>(
     match_id: &str,
     pending: VecDeque<Job>,
     sprt: &mut Option<SprtState>,
-) -> Result<u64, String> {
+) -> Result<u64, MatchError> {
     let bar = progress_bar(options, pending.len() as u64);
     let workers = options.concurrency.min(pending.len());
     let gate = Gate::new(pending, workers);
@@ -241,23 +208,22 @@ fn save(
     match_id: &str,
     finished: &Finished,
     sprt: &mut Option<SprtState>,
-) -> Result<(), String> {
+) -> Result<(), MatchError> {
     let record = &finished.record;
-    if let Some(sgf) = &finished.sgf {
-        let path = sgf_path(&options.out, match_id, record.game_index);
-        let text = sgf
-            .as_ref()
-            .map_err(|e| format!("SGF of game {}: {e}", record.game_index))?;
+    if let Some(sgf) = finished.sgf.clone() {
+        let index = record.game_index;
+        let text = sgf.map_err(|source| MatchError::Sgf { index, source })?;
+        let path = sgf_path(&options.out, match_id, index);
         let written = path
             .parent()
             .map_or(Ok(()), std::fs::create_dir_all)
             .and_then(|()| rzero_engine::atomic::write(&path, text.as_bytes()));
-        written.map_err(|e| format!("{}: {e}", path.display()))?;
+        written.map_err(|source| MatchError::Write { path, source })?;
     }
-    records::append(&options.out, record).map_err(|e| e.to_string())?;
+    records::append(&options.out, record)?;
     match sprt {
         // A game that was already over when the test decided is kept but not counted.
-        Some(state) if !state.decided() => state.add(record),
+        Some(state) if !state.decided() => Ok(state.add(record)?),
         _ => Ok(()),
     }
 }
@@ -266,7 +232,7 @@ fn save(
 pub struct MatchTask<'a>(pub &'a MatchOptions);
 
 impl crate::games::GameTask for MatchTask<'_> {
-    type Output = Result<MatchReport, String>;
+    type Output = Result<MatchReport, MatchError>;
 
     fn run<G: ArenaGame>(self, start: G) -> Self::Output {
         run_match(&start, self.0)

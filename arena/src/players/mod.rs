@@ -5,6 +5,7 @@
 //! person, and adds what a match needs beyond choosing moves: resigning, failing (a crashed
 //! engine), taking moves back and starting a new seeded game.
 
+pub mod error;
 pub mod human;
 pub mod network;
 pub mod solver;
@@ -12,7 +13,7 @@ pub mod solver;
 use std::path::Path;
 use std::time::Duration;
 
-use rzero_engine::bot::{Bot, BotError, Decision, MctsBot, RandomBot};
+use rzero_engine::bot::{Bot, MctsBot, RandomBot};
 use rzero_engine::evaluators::RolloutEvaluator;
 use rzero_engine::network::InferenceNet;
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
@@ -22,61 +23,12 @@ use rzero_engine::{Action, Game};
 use crate::games::ArenaGame;
 use crate::gtp::client::GtpPlayer;
 use crate::spec::{Kind, MCTS_SIMS, PlayerSpec, simulations};
+pub use error::PlayerError;
 use network::{AzSettings, az_bot, load_network};
-
-/// What a player does on its turn.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Turn {
-    /// Plays a move (checked for legality by the caller).
-    Play(Decision),
-    /// Gives the game up.
-    Resign,
-}
-
-/// Why a player could not go on; it loses the game.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum Failure {
-    /// It sent a move that does not parse or is not legal.
-    #[error("illegal move {0}")]
-    Illegal(String),
-    /// It did not answer in time.
-    #[error("no answer in time")]
-    Timeout,
-    /// It failed otherwise (a crashed engine, closed input, a refused command).
-    #[error("{0}")]
-    Crash(String),
-}
-
-impl From<BotError> for Failure {
-    fn from(e: BotError) -> Failure {
-        Failure::Crash(e.to_string())
-    }
-}
-
-/// Anything that takes part in games.
-pub trait Contestant<G: Game> {
-    /// Its name (the spec it was built from).
-    fn name(&self) -> String;
-    /// A new game starts from `start`; `seed` seeds this game's random choices.
-    fn new_game(&mut self, start: &G, seed: u64) -> Result<(), Failure>;
-    /// Its move in `game`.
-    fn turn(&mut self, game: &G) -> Result<Turn, Failure>;
-    /// `action` was played in `game` (by anyone, its own moves included).
-    fn observe(&mut self, game: &G, action: Action) -> Result<(), Failure>;
-    /// The last `plies` moves were taken back.
-    fn undo(&mut self, plies: usize) -> Result<(), Failure>;
-    /// What it would play in `game`, without changing the game it follows.
-    fn hint(&mut self, game: &G) -> Result<Turn, Failure> {
-        self.turn(game)
-    }
-    /// Thinking time per move from now on (GTP time control); `None` restores its own.
-    fn set_move_time(&mut self, time: Option<Duration>) {
-        let _ = time;
-    }
-}
+pub use rzero_engine::contest::{Contestant, Failure, Turn};
 
 /// Makes a fresh bot for games from a start position, with a seed and a time per move.
-type Factory<G> = Box<dyn FnMut(&G, u64, Option<Duration>) -> Result<Box<dyn Bot<G>>, String>>;
+type Factory<G> = Box<dyn FnMut(&G, u64, Option<Duration>) -> Result<Box<dyn Bot<G>>, PlayerError>>;
 
 /// A [`Bot`] as a contestant; rebuilt for every game so each game has its own seed.
 pub struct BotPlayer<G: Game> {
@@ -104,7 +56,8 @@ impl<G: Game> BotPlayer<G> {
 
     fn bot(&mut self) -> Result<&mut Box<dyn Bot<G>>, Failure> {
         if self.bot.is_none() {
-            let bot = (self.make)(&self.start, self.seed, self.time).map_err(Failure::Crash)?;
+            let made = (self.make)(&self.start, self.seed, self.time);
+            let bot = made.map_err(|e| Failure::Crash(e.to_string()))?;
             self.bot = Some(bot);
         }
         Ok(self.bot.as_mut().expect("just built"))
@@ -147,18 +100,21 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
 }
 
 /// The TD(0) table `path` names: the file, or the `td0.json` of a TD run directory.
-fn load_table<G: Game>(path: &Path) -> Result<ValueTable, String> {
+fn load_table<G: Game>(path: &Path) -> Result<ValueTable, PlayerError> {
     let file = if path.is_dir() {
         path.join(rzero_engine::td::TABLE_FILE)
     } else {
         path.to_path_buf()
     };
-    ValueTable::load(&file, G::NAME).map(|(table, _)| table)
+    let (table, _) = ValueTable::load(&file, G::NAME).map_err(PlayerError::Table)?;
+    Ok(table)
 }
 
 /// Builds the player `spec` names for games like `start`: loads checkpoints, starts engines.
-/// The error is one line.
-pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Contestant<G>>, String> {
+pub fn build<G: ArenaGame>(
+    spec: &PlayerSpec,
+    start: &G,
+) -> Result<Box<dyn Contestant<G>>, PlayerError> {
     let time = spec.time;
     let make: Factory<G> = match &spec.kind {
         Kind::Random => Box::new(|_, seed, _| Ok(Box::new(RandomBot::new(seed)))),
@@ -176,7 +132,7 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
                     ..SearchConfig::uct(MCTS_SIMS)
                 };
                 let evaluator = RolloutEvaluator::new(rollouts, seed ^ 0x5eed);
-                let bot = MctsBot::new("mcts", config, evaluator).map_err(|e| e.to_string())?;
+                let bot = MctsBot::new("mcts", config, evaluator)?;
                 Ok(Box::new(bot) as Box<dyn Bot<G>>)
             })
         }
@@ -207,7 +163,7 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
         }
         Kind::Solver => {
             G::solver_bot(0)?;
-            Box::new(|_, seed, _| G::solver_bot(seed))
+            Box::new(|_, seed, _| Ok(G::solver_bot(seed)?))
         }
         Kind::Td { path } => {
             let table = load_table::<G>(path)?;
@@ -219,6 +175,6 @@ pub fn build<G: ArenaGame>(spec: &PlayerSpec, start: &G) -> Result<Box<dyn Conte
         Kind::Human => return Ok(Box::new(human::Human::stdin(&spec.text))),
     };
     let mut player = BotPlayer::new(spec, start, make);
-    player.bot().map_err(|e| e.to_string())?;
+    player.bot()?;
     Ok(Box::new(player))
 }

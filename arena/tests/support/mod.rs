@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 use rzero_arena::matches::MatchOptions;
-use rzero_arena::schedule::{Format, pairings};
+use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::spec::parse_all;
 use rzero_engine::Game;
 use rzero_engine::network::{NetConfig, TrainConfig, Trainer};
@@ -51,6 +51,13 @@ pub fn play(args: &[&str], input: &str) -> Output {
 /// stdout as text.
 pub fn stdout(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// Asserts that `text` contains every one of `parts`.
+pub fn assert_contains(text: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(text.contains(part), "{part:?} missing from: {text}");
+    }
 }
 
 /// stderr as text.

@@ -9,34 +9,43 @@
 
 use std::path::PathBuf;
 
+use clap::builder::RangedU64ValueParser;
 use rzero_engine::report::plot::plot_records;
 use rzero_engine::run::RunDir;
 use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
 use rzero_engine::run::metrics::IterationMetrics;
 
+use crate::analysis::error::AnalysisError;
+use crate::formats::ratings::{rate, ratings_table};
 use crate::games::GameChoice;
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
-use crate::ratings::{rate, ratings_table};
 use crate::spec::{PlayerSpec, parse_all};
 
-/// What to run.
-#[derive(Clone, Debug)]
+/// What to run: the flags of `arena ladder`.
+#[derive(Clone, Debug, clap::Args)]
 pub struct LadderOptions {
     /// The self-play run directory.
     pub run: PathBuf,
     /// Games per pairing.
+    #[arg(long, default_value_t = 20)]
     pub games: u64,
     /// Simulations per move of the checkpoints.
+    #[arg(long, default_value_t = 200)]
     pub sims: u32,
-    /// Reference players; `None`: random, mcts:sims=1000 and the solver where there is one.
+    /// Reference players (default: random, mcts:sims=1000 and solver where there is one).
+    #[arg(long, num_args = 1.., value_name = "SPEC")]
     pub refs: Option<Vec<String>>,
-    /// Random opening plies.
+    /// Random first plies of each pair of games.
+    #[arg(long, default_value_t = 2)]
     pub openings: usize,
-    /// Games at once.
+    /// Games played at once.
+    #[arg(long, default_value_t = 1)]
     pub concurrency: usize,
-    /// Rate every `every`-th checkpoint (in iteration order) and the latest; 1 = all.
+    /// Rate every N-th checkpoint only (in iteration order; the latest always).
+    #[arg(long, default_value_t = 1, value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
     pub every: usize,
     /// Show a progress bar.
+    #[arg(skip = true)]
     pub progress: bool,
 }
 
@@ -48,16 +57,15 @@ pub struct LadderReport {
     /// The results file.
     pub results: PathBuf,
     /// The charts written, or why none could be.
-    pub plots: Result<Vec<PathBuf>, String>,
+    pub plots: Result<Vec<PathBuf>, AnalysisError>,
     /// The match itself.
     pub matches: MatchReport,
 }
 
-/// Runs the ladder; errors are one line.
-pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
-    let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
-    let listed = checkpoints::list(&run.checkpoints_dir()).map_err(|e| e.to_string())?;
-    let checkpoints = every_nth(listed, options.every);
+/// Runs the ladder.
+pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, AnalysisError> {
+    let run = RunDir::open(&options.run)?;
+    let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let first = &checkpoints[0].meta;
     let game = GameChoice::from_config(&first.game, &first.game_config)?;
     let mut texts: Vec<String> = checkpoints
@@ -65,7 +73,7 @@ pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, String> {
         .map(|c| format!("az:{}:sims={}", c.dir.display(), options.sims))
         .collect();
     texts.extend(options.refs.clone().unwrap_or_else(|| default_refs(&game)));
-    let players = parse_all(&texts).map_err(|e| e.to_string())?;
+    let players = parse_all(&texts)?;
     let pairings = ladder_pairings(checkpoints.len(), players.len() - checkpoints.len());
     let results = run.root().join("ladder.jsonl");
     let match_options = MatchOptions {
@@ -117,10 +125,9 @@ fn plot(
     checkpoints: &[Checkpoint],
     players: &[PlayerSpec],
     report: &MatchReport,
-) -> Result<Vec<PathBuf>, String> {
+) -> Result<Vec<PathBuf>, AnalysisError> {
     let ratings = rate(&report.records, None)?;
-    let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)
-        .map_err(|e| e.to_string())?
+    let records: Vec<IterationMetrics> = checkpoints::metrics_of(run, checkpoints)?
         .into_iter()
         .zip(players)
         .filter_map(|(mut m, p)| {
@@ -128,5 +135,5 @@ fn plot(
             Some(m)
         })
         .collect();
-    plot_records(&records, &run.plots_dir().join("ladder")).map_err(|e| e.to_string())
+    Ok(plot_records(&records, &run.plots_dir().join("ladder"))?)
 }

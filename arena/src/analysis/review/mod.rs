@@ -10,6 +10,7 @@
 
 mod by_opening;
 mod judge;
+mod replay;
 
 use std::collections::{BTreeMap, HashMap};
 
@@ -20,10 +21,12 @@ use rzero_games::connect4::{Connect4, Outcome};
 use rzero_games::tictactoe::TicTacToe;
 use statrs::statistics::{Data, Median};
 
-use crate::records::{GameRecord, Side};
+use crate::analysis::error::AnalysisError;
+use crate::formats::records::{GameRecord, Side};
 
 pub use by_opening::{OpeningSplit, split_report};
 pub use judge::Judged;
+use replay::{mover, name, parse_move};
 
 /// A move that gave up a win or a draw.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -52,53 +55,12 @@ struct GameReview {
     mistakes: Vec<Mistake>,
 }
 
-/// The mover of the 0-based `ply` of `record`.
-fn mover(record: &GameRecord, ply: usize) -> Side {
-    match (record.first_mover, ply % 2) {
-        (first, 0) => first,
-        (Side::A, _) => Side::B,
-        (Side::B, _) => Side::A,
-    }
-}
-
-fn name(record: &GameRecord, side: Side) -> &str {
-    match side {
-        Side::A => &record.player_a,
-        Side::B => &record.player_b,
-    }
-}
-
-/// The action of the 0-based `ply` of `record` in `game`, the position before it.
-fn parse_move<G: Game>(game: &G, record: &GameRecord, ply: usize) -> Result<Action, String> {
-    let (id, index, text) = (&record.match_id, record.game_index, &record.moves[ply]);
-    let where_ = format!("{id} game {index} ply {}", ply + 1);
-    if game.status().is_over() {
-        return Err(format!("{where_}: move after the end of the game"));
-    }
-    let action = game
-        .parse_action(text)
-        .map_err(|e| format!("{where_}: {e}"))?;
-    match game.is_legal(action) {
-        true => Ok(action),
-        false => Err(format!("{where_}: illegal move {text}")),
-    }
-}
-
-/// The position after the first `plies` moves of `record`.
-fn replay<G: Game + Default>(record: &GameRecord, plies: usize) -> Result<G, String> {
-    let mut game = G::default();
-    for ply in 0..plies.min(record.moves.len()) {
-        game.play(parse_move(&game, record, ply)?);
-    }
-    Ok(game)
-}
-
 /// Judges the players' moves of `record` from the 0-based ply `from_ply` on.
 fn review_game<G: Judged>(
     judge: &mut G::Judge,
     record: &GameRecord,
     from_ply: usize,
-) -> Result<GameReview, String> {
+) -> Result<GameReview, AnalysisError> {
     let mut game = G::default();
     let mut review = GameReview::default();
     // After a move that keeps a win, every reply loses: the judge need not look.
@@ -144,7 +106,7 @@ fn judge_move<G: Judged>(
     judge: &mut G::Judge,
     game: &G,
     action: Action,
-) -> Result<Verdict, String> {
+) -> Result<Verdict, AnalysisError> {
     let outcomes = G::move_outcomes(judge, game)?;
     let kept = outcomes.iter().map(|m| m.1).max().unwrap_or(Outcome::Loss);
     let got = outcomes
@@ -205,7 +167,7 @@ pub fn review<G: Judged>(
     records: &[GameRecord],
     from_ply: usize,
     show_progress: bool,
-) -> Result<Review, String> {
+) -> Result<Review, AnalysisError> {
     let bar = progress::bar(
         records.len() as u64,
         show_progress,
@@ -219,7 +181,7 @@ pub fn review<G: Judged>(
             bar.inc(1);
             r
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<_, AnalysisError>>()?;
     bar.finish_and_clear();
     Ok(tally(records, games))
 }
@@ -329,7 +291,7 @@ pub fn review_records(
     records: &[GameRecord],
     from_ply: Option<usize>,
     show_progress: bool,
-) -> Result<Review, String> {
+) -> Result<Review, AnalysisError> {
     let skip = |default: usize| from_ply.unwrap_or(default).max(1) - 1;
     match solved_game(records)? {
         SolvedGame::TicTacToe => review::<TicTacToe>(records, skip(1), show_progress),
@@ -343,7 +305,7 @@ pub fn review_records(
 pub fn split_records(
     records: &[GameRecord],
     show_progress: bool,
-) -> Result<Vec<OpeningSplit>, String> {
+) -> Result<Vec<OpeningSplit>, AnalysisError> {
     match solved_game(records)? {
         SolvedGame::TicTacToe => by_opening::split::<TicTacToe>(records, show_progress),
         SolvedGame::Connect4 => by_opening::split::<Connect4>(records, show_progress),
@@ -357,16 +319,14 @@ enum SolvedGame {
 }
 
 /// The one solved game that all of `records` are of.
-fn solved_game(records: &[GameRecord]) -> Result<SolvedGame, String> {
-    let game = &records.first().ok_or("the results hold no games")?.game;
+fn solved_game(records: &[GameRecord]) -> Result<SolvedGame, AnalysisError> {
+    let game = &records.first().ok_or(AnalysisError::NoGames)?.game;
     if let Some(other) = records.iter().find(|r| &r.game != game) {
-        return Err(format!("the results mix games: {game} and {}", other.game));
+        return Err(AnalysisError::MixedGames(game.clone(), other.game.clone()));
     }
     match game.as_str() {
         TicTacToe::NAME => Ok(SolvedGame::TicTacToe),
         Connect4::NAME => Ok(SolvedGame::Connect4),
-        other => Err(format!(
-            "review needs a solved game: tictactoe or connect4, not {other}"
-        )),
+        other => Err(AnalysisError::NoJudge(other.into())),
     }
 }

@@ -4,53 +4,26 @@
 //! loss for the side to move), so any of several winning moves counts. Tic-tac-toe is judged on
 //! all 4,520 reachable non-terminal positions (minimax); connect-four on Pons' six benchmark
 //! sets (compiled in from `data/connect4/`), with the outcome-preserving moves found by the solver.
+//! The positions and their judges are the games' [`rzero_engine::oracle::Oracle`]s.
 
 use std::path::Path;
 
-use rayon::prelude::*;
-use rzero_engine::Action;
-use rzero_engine::minimax::{Minimax, reachable};
+use rzero_engine::oracle::{self, problem_set};
 use rzero_engine::report::progress;
+use rzero_games::connect4::Connect4;
 use rzero_games::connect4::pons::{PonsSet, SETS};
-use rzero_games::connect4::{Connect4, Solver};
 use rzero_games::tictactoe::TicTacToe;
 
+use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
 use crate::players::{Turn, build};
 use crate::spec::PlayerSpec;
 
-/// A position and every optimal move in it.
-#[derive(Clone, Debug)]
-pub struct Problem<G> {
-    /// The position.
-    pub position: G,
-    /// The moves that keep its outcome class.
-    pub optimal: Vec<Action>,
-}
-
-/// Named solved positions.
-#[derive(Clone, Debug)]
-pub struct ProblemSet<G> {
-    /// The set's name (`all`, or Pons' file name and label).
-    pub name: String,
-    /// Its positions.
-    pub problems: Vec<Problem<G>>,
-}
+pub use rzero_engine::oracle::{Problem, ProblemSet};
 
 /// Every reachable non-terminal tic-tac-toe position with its minimax-optimal moves.
-pub fn tictactoe_set() -> Result<ProblemSet<TicTacToe>, String> {
-    let mut solver = Minimax::new();
-    let problems = reachable(&TicTacToe::default())
-        .into_iter()
-        .map(|position| {
-            let optimal = solver.best_actions(&position).map_err(|e| e.to_string())?;
-            Ok(Problem { position, optimal })
-        })
-        .collect::<Result<_, String>>()?;
-    Ok(ProblemSet {
-        name: "all".into(),
-        problems,
-    })
+pub fn tictactoe_set() -> Result<ProblemSet<TicTacToe>, AnalysisError> {
+    Ok(problem_set("all", None)?)
 }
 
 /// The first `limit` positions of Pons' set `set` (compiled in, or read from `data`), solved
@@ -59,24 +32,14 @@ pub fn connect4_set(
     set: &PonsSet,
     data: Option<&Path>,
     limit: usize,
-) -> Result<ProblemSet<Connect4>, String> {
+) -> Result<ProblemSet<Connect4>, AnalysisError> {
     let mut positions = match data {
         Some(dir) => set.read_from(dir),
         None => set.positions(),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     positions.truncate(limit);
-    let problems = positions
-        .into_par_iter()
-        .map_init(Solver::new, |solver, p| Problem {
-            optimal: solver.outcome_actions(&p.game),
-            position: p.game,
-        })
-        .collect();
-    Ok(ProblemSet {
-        name: set.title(),
-        problems,
-    })
+    let games = positions.into_iter().map(|p| p.game).collect();
+    Ok(oracle::solve(set.title(), games)?)
 }
 
 /// Pons' sets named in `names` (all six, easiest first, when empty), the first `positions` of
@@ -85,13 +48,13 @@ pub fn connect4_sets(
     data: Option<&Path>,
     names: &[String],
     positions: usize,
-) -> Result<Vec<ProblemSet<Connect4>>, String> {
+) -> Result<Vec<ProblemSet<Connect4>>, AnalysisError> {
     let sets: Vec<&PonsSet> = if names.is_empty() {
         SETS.iter().collect()
     } else {
         names
             .iter()
-            .map(|name| PonsSet::named(name).map_err(|e| e.to_string()))
+            .map(|name| PonsSet::named(name))
             .collect::<Result<_, _>>()?
     };
     sets.into_iter()
@@ -147,15 +110,22 @@ pub fn score<G: ArenaGame>(
     spec: &PlayerSpec,
     set: &ProblemSet<G>,
     progress: bool,
-) -> Result<Score, String> {
-    let first = &set.problems.first().ok_or("the set is empty")?.position;
+) -> Result<Score, AnalysisError> {
+    let first = &set
+        .problems
+        .first()
+        .ok_or(AnalysisError::EmptySet)?
+        .position;
     let mut player = build(spec, first)?;
     let template = "{msg} [{bar:30}] {pos}/{len}, ETA {eta}";
     let bar = progress::bar(set.problems.len() as u64, progress, template);
     bar.set_message(format!("{spec} on {}", set.name));
     let mut hits = 0;
     for (i, problem) in set.problems.iter().enumerate() {
-        let fail = |e: crate::players::Failure| format!("{spec}: {e}");
+        let fail = |source| AnalysisError::Failed {
+            spec: spec.to_string(),
+            source,
+        };
         player.new_game(&problem.position, i as u64).map_err(fail)?;
         if let Turn::Play(decision) = player.turn(&problem.position).map_err(fail)? {
             hits += usize::from(problem.optimal.contains(&decision.action));

@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use clap::builder::RangedU64ValueParser;
 use rayon::prelude::*;
 use rzero_engine::atomic;
 use rzero_engine::report::plot::line_chart;
@@ -15,26 +16,33 @@ use rzero_engine::run::RunDir;
 use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
 use rzero_engine::run::metrics::IterationMetrics;
 
-use crate::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use crate::analysis::accuracy::{ProblemSet, Score, connect4_sets, score, tictactoe_set};
+use crate::analysis::error::AnalysisError;
 use crate::games::ArenaGame;
-use crate::spec::{PlayerSpec, SpecError};
+use crate::spec::PlayerSpec;
 
-/// What to measure.
-#[derive(Clone, Debug)]
+/// What to measure: the flags of `arena curve`.
+#[derive(Clone, Debug, clap::Args)]
 pub struct CurveOptions {
-    /// The self-play run directory.
+    /// The run directory (tic-tac-toe or connect-four).
     pub run: PathBuf,
-    /// Every `every`-th checkpoint and the latest; 1 = all.
+    /// Measure every N-th checkpoint only (the latest always).
+    #[arg(long, default_value_t = 1, value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
     pub every: usize,
     /// Simulations per move of the searching player (the raw policy is always measured too).
+    #[arg(long, default_value_t = 400, value_parser = clap::value_parser!(u32).range(1..))]
     pub sims: u32,
-    /// Connect-four: Pons' sets (empty: all six).
+    /// Connect-four: the sets, comma-separated (default: all six, easiest first).
+    #[arg(long, value_delimiter = ',')]
     pub sets: Vec<String>,
     /// Connect-four: the first this many positions of each set.
+    #[arg(long, default_value_t = 100)]
     pub positions: usize,
-    /// Connect-four: the folder of the sets (default: found upwards from here).
+    /// Connect-four: read the sets from this folder (default: the copies compiled in).
+    #[arg(long)]
     pub data: Option<PathBuf>,
     /// Show a progress bar.
+    #[arg(skip = true)]
     pub progress: bool,
 }
 
@@ -59,15 +67,14 @@ pub struct CurveReport {
     /// The CSV file.
     pub csv: PathBuf,
     /// The charts written, or why none could be.
-    pub plots: Result<Vec<PathBuf>, String>,
+    pub plots: Result<Vec<PathBuf>, AnalysisError>,
 }
 
-/// Measures the curve and writes its CSV and charts; errors are one line.
-pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, String> {
-    let run = RunDir::open(&options.run).map_err(|e| e.to_string())?;
-    let listed = checkpoints::list(&run.checkpoints_dir()).map_err(|e| e.to_string())?;
-    let checkpoints = every_nth(listed, options.every);
-    let metrics = checkpoints::metrics_of(&run, &checkpoints).map_err(|e| e.to_string())?;
+/// Measures the curve and writes its CSV and charts.
+pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, AnalysisError> {
+    let run = RunDir::open(&options.run)?;
+    let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
+    let metrics = checkpoints::metrics_of(&run, &checkpoints)?;
     let points = match checkpoints[0].meta.game.as_str() {
         "tictactoe" => measure(&checkpoints, &metrics, &[tictactoe_set()?], options)?,
         "connect4" => {
@@ -75,15 +82,17 @@ pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, String> {
             measure(&checkpoints, &metrics, &sets, options)?
         }
         other => {
-            return Err(format!(
-                "{}: {other} has no solved positions (curves need tictactoe or connect4)",
-                options.run.display()
-            ));
+            return Err(AnalysisError::Unsolved {
+                run: options.run.clone(),
+                game: other.into(),
+            });
         }
     };
     let csv = run.root().join("accuracy.csv");
-    atomic::write(&csv, to_csv(&points).as_bytes())
-        .map_err(|e| format!("cannot write {}: {e}", csv.display()))?;
+    atomic::write(&csv, to_csv(&points).as_bytes()).map_err(|source| AnalysisError::Write {
+        path: csv.clone(),
+        source,
+    })?;
     let plots = plot(&run.plots_dir().join("accuracy"), &points, options.sims);
     Ok(CurveReport { points, csv, plots })
 }
@@ -94,7 +103,7 @@ fn measure<G: ArenaGame>(
     metrics: &[IterationMetrics],
     sets: &[ProblemSet<G>],
     options: &CurveOptions,
-) -> Result<Vec<CurvePoint>, String> {
+) -> Result<Vec<CurvePoint>, AnalysisError> {
     let jobs: Vec<(usize, u32, usize)> = (0..checkpoints.len())
         .flat_map(|c| [0, options.sims].map(|sims| (c, sims)))
         .flat_map(|(c, sims)| (0..sets.len()).map(move |s| (c, sims, s)))
@@ -108,7 +117,7 @@ fn measure<G: ArenaGame>(
         .par_iter()
         .map(|&(c, sims, s)| {
             let text = format!("az:{}:sims={sims}", checkpoints[c].dir.display());
-            let spec: PlayerSpec = text.parse().map_err(|e: SpecError| e.to_string())?;
+            let spec: PlayerSpec = text.parse()?;
             let score = score(&spec, &sets[s], false)?;
             bar.inc(1);
             Ok(CurvePoint {
@@ -118,7 +127,7 @@ fn measure<G: ArenaGame>(
                 score,
             })
         })
-        .collect::<Result<Vec<_>, String>>();
+        .collect::<Result<Vec<_>, AnalysisError>>();
     bar.finish_and_clear();
     points
 }
@@ -193,8 +202,11 @@ fn distinct<T: PartialEq>(items: impl Iterator<Item = T>) -> Vec<T> {
 }
 
 /// One chart per policy: a line per set, share of optimal moves against core-hours.
-fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, AnalysisError> {
+    std::fs::create_dir_all(dir).map_err(|source| AnalysisError::Folder {
+        path: dir.into(),
+        source,
+    })?;
     let sets = distinct(points.iter().map(|p| p.score.set.clone()));
     let charts = [
         (0, "raw.png", "Optimal moves, raw policy".to_string()),
@@ -225,7 +237,7 @@ fn plot(dir: &Path, points: &[CurvePoint], sims: u32) -> Result<Vec<PathBuf>, St
                 "training core-hours",
                 "share of optimal moves",
             );
-            line_chart(&path, axes, &lines, Some(0.0..1.0)).map_err(|e| e.to_string())?;
+            line_chart(&path, axes, &lines, Some(0.0..1.0))?;
             Ok(path)
         })
         .collect()
