@@ -180,31 +180,20 @@ fn bench_inference(
         let predict = |net: &InferenceNet, threads: usize| {
             std::hint::black_box(net.predict_threads(&inputs, batch, threads));
         };
-        line(
-            "rzero-t1",
-            batch,
-            measure(budget, batch, || predict(&fused, 1)),
-        );
-        line(
-            "rzero-t2",
-            batch,
-            measure(budget, batch, || predict(&fused, 2)),
-        );
-        line(
-            "rzero-2workers",
-            batch,
-            measure_workers(budget, batch, 2, || predict(&fused, 1)),
-        );
-        line(
-            "tensors-t1",
-            batch,
-            measure(budget, batch, || predict(&tensors, 1)),
-        );
-        line(
-            "tensors-t2",
-            batch,
-            measure(budget, batch, || predict(&tensors, 2)),
-        );
+        for (what, net, threads) in [
+            ("rzero-t1", &fused, 1),
+            ("rzero-t2", &fused, 2),
+            ("tensors-t1", &tensors, 1),
+            ("tensors-t2", &tensors, 2),
+        ] {
+            line(
+                what,
+                batch,
+                measure(budget, batch, || predict(net, threads)),
+            );
+        }
+        let workers = measure_workers(budget, batch, 2, || predict(&fused, 1));
+        line("rzero-2workers", batch, workers);
         if csv {
             continue;
         }

@@ -41,23 +41,23 @@ pub struct HostLinear {
 }
 
 /// A folded network's layers on the host, as [`super::fused`] extracts them.
-pub struct HostNet<'a> {
+pub struct HostNet {
     /// The architecture.
     pub config: NetConfig,
     /// Stem convolution.
-    pub stem: &'a HostConv,
+    pub stem: HostConv,
     /// Residual blocks' two convolutions.
-    pub blocks: Vec<(&'a HostConv, &'a HostConv)>,
+    pub blocks: Vec<(HostConv, HostConv)>,
     /// Policy head 1x1 convolution.
-    pub policy_conv: &'a HostConv,
+    pub policy_conv: HostConv,
     /// Value head 1x1 convolution.
-    pub value_conv: &'a HostConv,
+    pub value_conv: HostConv,
     /// Policy head linear layer.
-    pub policy_fc: &'a HostLinear,
+    pub policy_fc: HostLinear,
     /// Value head hidden layer.
-    pub value_fc: &'a HostLinear,
+    pub value_fc: HostLinear,
     /// Value head output layer.
-    pub value_out: &'a HostLinear,
+    pub value_out: HostLinear,
 }
 
 /// A `[k, cols]` weight matrix (columns padded to whole vectors) and its bias.
@@ -116,8 +116,24 @@ pub struct CpuNet {
 
 impl std::fmt::Debug for CpuNet {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "CpuNet({:?}, {})", self.isa, self.config.describe_tower())
+        write!(
+            f,
+            "CpuNet({:?}, {})",
+            self.isa,
+            self.config.describe_tower()
+        )
     }
+}
+
+/// A chunk of positions and where its outputs go.
+struct Chunk<'a> {
+    /// `m` encoded positions.
+    inputs: &'a [f32],
+    m: usize,
+    /// `m * A` logits.
+    logits: &'a mut [f32],
+    /// `m` values.
+    values: &'a mut [f32],
 }
 
 /// One thread's buffers, grown on demand and kept across calls.
@@ -200,8 +216,8 @@ impl CpuNet {
                 .collect(),
             plan: TilePlan::new(c.input.height, c.input.width),
             heads: Packed::new(&heads_w, &heads_b, channels, pc + vc),
-            policy_fc: linear(net.policy_fc),
-            value_fc: linear(net.value_fc),
+            policy_fc: linear(&net.policy_fc),
+            value_fc: linear(&net.value_fc),
             value_out: net.value_out.weight.clone(),
             value_out_bias: net.value_out.bias[0],
         }
@@ -215,14 +231,17 @@ impl CpuNet {
         SCRATCH.with_borrow_mut(|s| {
             for start in (0..n).step_by(per) {
                 let m = per.min(n - start);
-                let input = &inputs[start * len..(start + m) * len];
-                let l = &mut logits[start * a..(start + m) * a];
-                let v = &mut values[start..start + m];
+                let job = Chunk {
+                    inputs: &inputs[start * len..(start + m) * len],
+                    m,
+                    logits: &mut logits[start * a..(start + m) * a],
+                    values: &mut values[start..start + m],
+                };
                 match self.isa {
                     #[cfg(target_arch = "x86_64")]
                     // SAFETY: `Isa::Avx512` is only detected on CPUs with AVX-512F.
-                    Isa::Avx512 => unsafe { self.chunk_avx512(input, m, s, l, v) },
-                    _ => self.chunk::<super::kernels::Lanes>(input, m, s, l, v),
+                    Isa::Avx512 => unsafe { self.chunk_avx512(job, s) },
+                    _ => self.chunk::<super::kernels::Lanes>(job, s),
                 }
             }
         });
@@ -230,27 +249,19 @@ impl CpuNet {
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
-    fn chunk_avx512(
-        &self,
-        inputs: &[f32],
-        m: usize,
-        s: &mut Scratch,
-        logits: &mut [f32],
-        values: &mut [f32],
-    ) {
-        self.chunk::<super::kernels::Zmm>(inputs, m, s, logits, values);
+    fn chunk_avx512(&self, job: Chunk, s: &mut Scratch) {
+        self.chunk::<super::kernels::Zmm>(job, s);
     }
 
-    /// The forward pass of `m` positions.
+    /// The forward pass of one chunk.
     #[inline(always)]
-    fn chunk<V: Vector>(
-        &self,
-        inputs: &[f32],
-        m: usize,
-        s: &mut Scratch,
-        logits: &mut [f32],
-        values: &mut [f32],
-    ) {
+    fn chunk<V: Vector>(&self, job: Chunk, s: &mut Scratch) {
+        let Chunk {
+            inputs,
+            m,
+            logits,
+            values,
+        } = job;
         let cells = self.config.input.cells();
         let rows = m * cells;
         let c = self.channels;

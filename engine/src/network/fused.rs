@@ -51,21 +51,19 @@ impl InferenceNet {
     /// Folds `net` into a tensor program on `device`, whatever the device (the form every
     /// non-CPU device runs; on the CPU, a baseline for the kernels).
     pub fn tensor_program(net: &Net, device: &Device) -> InferenceNet {
-        let layers = Folded::new(net);
         InferenceNet {
             config: net.config,
             device: device.clone(),
-            engine: Engine::Tensors(Arc::new(TensorNet::new(&layers, device))),
+            engine: Engine::Tensors(Arc::new(TensorNet::new(&folded(net), device))),
         }
     }
 
     /// Folds `net` for the CPU kernels of `isa`.
     pub(crate) fn on_cpu(net: &Net, isa: Isa) -> InferenceNet {
-        let layers = Folded::new(net);
         InferenceNet {
             config: net.config,
             device: Device::flex(),
-            engine: Engine::Cpu(Arc::new(CpuNet::with_isa(&layers.host(), isa))),
+            engine: Engine::Cpu(Arc::new(CpuNet::with_isa(&folded(net), isa))),
         }
     }
 
@@ -130,48 +128,22 @@ impl InferenceNet {
     }
 }
 
-/// A folded network's layers on the host.
-struct Folded {
-    config: NetConfig,
-    stem: HostConv,
-    blocks: Vec<(HostConv, HostConv)>,
-    policy_conv: HostConv,
-    value_conv: HostConv,
-    policy_fc: HostLinear,
-    value_fc: HostLinear,
-    value_out: HostLinear,
-}
-
-impl Folded {
-    fn new(net: &Net) -> Folded {
-        let net = net.valid();
-        Folded {
-            config: net.config,
-            stem: fold(&net.stem),
-            blocks: net
-                .blocks
-                .iter()
-                .map(|b| (fold(&b.a), fold(&b.b)))
-                .collect(),
-            policy_conv: fold(&net.policy_conv),
-            value_conv: fold(&net.value_conv),
-            policy_fc: linear(&net.policy_fc),
-            value_fc: linear(&net.value_fc),
-            value_out: linear(&net.value_out),
-        }
-    }
-
-    fn host(&self) -> HostNet<'_> {
-        HostNet {
-            config: self.config,
-            stem: &self.stem,
-            blocks: self.blocks.iter().map(|(a, b)| (a, b)).collect(),
-            policy_conv: &self.policy_conv,
-            value_conv: &self.value_conv,
-            policy_fc: &self.policy_fc,
-            value_fc: &self.value_fc,
-            value_out: &self.value_out,
-        }
+/// `net`'s layers on the host, batch norm folded in.
+fn folded(net: &Net) -> HostNet {
+    let net = net.valid();
+    HostNet {
+        config: net.config,
+        stem: fold(&net.stem),
+        blocks: net
+            .blocks
+            .iter()
+            .map(|b| (fold(&b.a), fold(&b.b)))
+            .collect(),
+        policy_conv: fold(&net.policy_conv),
+        value_conv: fold(&net.value_conv),
+        policy_fc: linear(&net.policy_fc),
+        value_fc: linear(&net.value_fc),
+        value_out: linear(&net.value_out),
     }
 }
 
@@ -292,7 +264,7 @@ struct TensorNet {
 }
 
 impl TensorNet {
-    fn new(f: &Folded, device: &Device) -> TensorNet {
+    fn new(f: &HostNet, device: &Device) -> TensorNet {
         let conv = |c: &HostConv| FusedConv::new(c, device);
         TensorNet {
             config: f.config,

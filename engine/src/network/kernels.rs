@@ -123,8 +123,8 @@ mod avx512 {
     #[derive(Clone, Copy)]
     pub struct Zmm(__m512);
 
-    // SAFETY (every method): these run only inlined into `#[target_feature(enable = "avx512f")]`
-    // functions, which are called only when the CPU has AVX-512F.
+    // SAFETY (every method): the kernels use this type only where `Isa::detect` found AVX-512F
+    // (inlined into functions compiled for it, or in tests, as plain calls).
     impl Vector for Zmm {
         #[inline(always)]
         fn zero() -> Self {
@@ -161,41 +161,6 @@ mod avx512 {
     }
 }
 
-/// [`matmul`] with the vector type of `isa` (for callers outside a kernel).
-#[cfg(test)]
-#[allow(clippy::too_many_arguments)]
-pub fn matmul_with(
-    isa: Isa,
-    a: Rows,
-    rows: usize,
-    k: usize,
-    w: &[f32],
-    cols: usize,
-    out: &mut [f32],
-    out_stride: usize,
-) {
-    match isa {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `Isa::Avx512` is only detected on CPUs with AVX-512F.
-        Isa::Avx512 => unsafe { matmul_avx512(a, rows, k, w, cols, out, out_stride) },
-        _ => matmul::<Lanes>(a, rows, k, w, cols, out, out_stride),
-    }
-}
-
-#[cfg(all(test, target_arch = "x86_64"))]
-#[target_feature(enable = "avx512f")]
-fn matmul_avx512(
-    a: Rows,
-    rows: usize,
-    k: usize,
-    w: &[f32],
-    cols: usize,
-    out: &mut [f32],
-    out_stride: usize,
-) {
-    matmul::<Zmm>(a, rows, k, w, cols, out, out_stride)
-}
-
 /// A matrix operand: `rows` rows of which row `r` starts at `ptr + r * stride`.
 #[derive(Clone, Copy)]
 pub struct Rows<'a> {
@@ -217,9 +182,10 @@ pub fn matmul<V: Vector>(
     out: &mut [f32],
     out_stride: usize,
 ) {
-    debug_assert!(cols % LANES == 0 && w.len() >= k * cols);
-    debug_assert!(rows == 0 || a.data.len() >= (rows - 1) * a.stride + k);
-    debug_assert!(rows == 0 || out.len() >= (rows - 1) * out_stride + cols);
+    // Once per product, so the kernels below can index without checks.
+    assert!(cols.is_multiple_of(LANES) && w.len() >= k * cols);
+    assert!(rows == 0 || a.data.len() >= (rows - 1) * a.stride + k);
+    assert!(rows == 0 || out.len() >= (rows - 1) * out_stride + cols);
     let mut col = 0;
     while col < cols {
         match (cols - col) / LANES {
@@ -247,32 +213,18 @@ fn col_panel<V: Vector, const R: usize, const NB: usize>(
 ) {
     let (a_ptr, w_ptr, out_ptr) = (a.data.as_ptr(), w[col..].as_ptr(), out.as_mut_ptr());
     let mut r = 0;
-    // SAFETY: the bounds were checked by `matmul`'s callers' lengths (debug-asserted above);
-    // every access is inside rows `< rows`, columns `< k` of `a`, `< cols` of `w` and `out`.
-    unsafe {
-        while r + R <= rows {
-            tile::<V, R, NB>(
-                a_ptr.add(r * a.stride),
-                a.stride,
-                k,
-                w_ptr,
-                cols,
-                out_ptr.add(r * out_stride + col),
-                out_stride,
-            );
-            r += R;
-        }
-        while r < rows {
-            tile::<V, 1, NB>(
-                a_ptr.add(r * a.stride),
-                a.stride,
-                k,
-                w_ptr,
-                cols,
-                out_ptr.add(r * out_stride + col),
-                out_stride,
-            );
-            r += 1;
+    while r < rows {
+        // SAFETY: `matmul` checked the operands' lengths; rows `r..r + R` (or `r`) are below
+        // `rows`, and columns `col..col + NB * LANES` below `cols`.
+        unsafe {
+            let (row, dst) = (a_ptr.add(r * a.stride), out_ptr.add(r * out_stride + col));
+            if r + R <= rows {
+                tile::<V, R, NB>(row, a.stride, k, w_ptr, cols, dst, out_stride);
+                r += R;
+            } else {
+                tile::<V, 1, NB>(row, a.stride, k, w_ptr, cols, dst, out_stride);
+                r += 1;
+            }
         }
     }
 }
@@ -345,7 +297,13 @@ mod tests {
                         data: &a,
                         stride: k,
                     };
-                    matmul_with(isa, a, rows, k, &w, cols, &mut out, cols);
+                    // Outside a function compiled for AVX-512 the vector methods are calls, not
+                    // inlined instructions: slow, but the same arithmetic.
+                    match isa {
+                        #[cfg(target_arch = "x86_64")]
+                        Isa::Avx512 => matmul::<Zmm>(a, rows, k, &w, cols, &mut out, cols),
+                        _ => matmul::<Lanes>(a, rows, k, &w, cols, &mut out, cols),
+                    }
                     for (x, y) in out.iter().zip(&want) {
                         assert!((x - y).abs() < 1e-4 * (1.0 + y.abs()), "{isa:?} {x} vs {y}");
                     }

@@ -85,9 +85,9 @@ pub fn transform_weights(
             for a in 0..4 {
                 for b in 0..4 {
                     let mut sum = 0.0;
-                    for r in 0..3 {
-                        for c in 0..3 {
-                            sum += G[a][r] * g(r, c) * G[b][c];
+                    for (r, ga) in G[a].iter().enumerate() {
+                        for (c, gb) in G[b].iter().enumerate() {
+                            sum += ga * g(r, c) * gb;
                         }
                     }
                     u[((a * 4 + b) * cin_p + i) * cout_p + o] = sum as f32;
@@ -146,6 +146,11 @@ impl Conv3x3 {
     ) {
         let total = positions * plan.tiles();
         let (cin_p, cout_p) = (self.cin_p, self.cout_p);
+        // Once per layer, so the tiles below can index without checks (the plan's cells are on
+        // a board of `cells` cells).
+        let (v, m) = self.workspace();
+        assert!(x.len() >= positions * cells * cin_p && out.len() >= positions * cells * cout_p);
+        assert!(ws.v.len() >= v && ws.m.len() >= m);
         for first in (0..total).step_by(BLOCK_TILES) {
             let count = (total - first).min(BLOCK_TILES);
             for b in 0..count {
