@@ -27,6 +27,8 @@ const BOTTOM: u64 = {
 const BOARD: u64 = BOTTOM * ((1 << HEIGHT) - 1);
 /// The cells of rows 1, 3 and 5, counting from 1 at the bottom.
 const ODD_ROWS: u64 = BOTTOM * 0b01_0101;
+/// The cells of rows 2, 4 and 6.
+const EVEN_ROWS: u64 = ODD_ROWS << 1;
 
 /// Bit index of the cell at `row` (0 = bottom) of `col`.
 pub(crate) const fn bit_index(col: usize, row: usize) -> usize {
@@ -173,20 +175,48 @@ impl Bitboard {
         moves & !(threats >> 1)
     }
 
-    /// Whether the second player can keep the first from winning by Victor Allis' claimeven:
-    /// answering every move in the same column, right on top of it. Once every column has an even
-    /// number of empty cells with the first player to move, that strategy leaves the first player
-    /// exactly the empty cells of the odd rows (1, 3 and 5 from the bottom), so it cannot win if
-    /// those and its stones hold no four. With the second player to move, one column must be odd:
-    /// its reply goes there. Assumes the side to move cannot win at once.
-    pub fn claimeven_holds(&self) -> bool {
-        let odd_columns = (self.playable() & !ODD_ROWS).count_ones();
-        let first = if self.moves.is_multiple_of(2) {
-            self.current
+    /// Bounds on the score of the side to move, each -1, 0 or 1, that follow from a player
+    /// answering every move right on top of it ("follow-up"; for the second player this is
+    /// Victor Allis' claimeven). The follower then gets every other empty cell of each column,
+    /// which needs each column to have an even number of empty cells when the other player is to
+    /// move (the follower's last move may fill the top cell of a column only at the very end).
+    /// Assumes the side to move cannot win at once. `(floor, ceiling)`.
+    pub fn follow_up_bounds(&self) -> (Option<i32>, Option<i32>) {
+        let empty = BOARD & !self.mask;
+        // The playable cell of a column of odd height is in an even row.
+        let odd_columns = self.playable() & EVEN_ROWS;
+        let first_to_move = self.moves.is_multiple_of(2);
+        let (first, second) = if first_to_move {
+            (self.current, self.opponent())
         } else {
-            self.opponent()
+            (self.opponent(), self.current)
         };
-        odd_columns == self.moves % 2 && !has_four(first | (ODD_ROWS & !self.mask))
+        // Under the second player's claimeven the first gets the odd rows, the second the even.
+        let first_claims = first | (empty & ODD_ROWS);
+        let second_claims = second | (empty & EVEN_ROWS);
+        if first_to_move {
+            if odd_columns != 0 || has_four(first_claims) {
+                return (None, None);
+            }
+            return (None, Some(if has_four(second_claims) { -1 } else { 0 }));
+        }
+        if odd_columns.count_ones() != 1 {
+            return (None, None);
+        }
+        // The second player evens the odd column, then plays claimeven.
+        if !has_four(first_claims) {
+            return (Some(if has_four(second_claims) { 1 } else { 0 }), None);
+        }
+        // Or the first follows up everywhere: in the odd column it gets the odd rows, so it wins
+        // there at the latest, before anything spoils the strategy, with a threat of its own in
+        // them, unless the second wins sooner on its cells.
+        let column = column_mask(column_of(odd_columns));
+        let first_gets = empty & ((EVEN_ROWS & !column) | (ODD_ROWS & column));
+        let threat = winning_cells(first, self.mask) & first_gets & column;
+        if threat != 0 && !has_four(second | (empty & !first_gets)) {
+            return (None, Some(-1));
+        }
+        (None, None)
     }
 
     /// Move-ordering score of playing `cell`: how many winning cells the mover then has.
