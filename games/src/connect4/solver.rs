@@ -147,6 +147,50 @@ impl Solver {
             .map(|s| s.map(Outcome::of_score))
     }
 
+    /// A column keeping the best outcome, and that outcome, trying columns in `order`
+    /// (experimental).
+    pub fn keeping_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, Outcome)> {
+        if game.status().is_over() {
+            return None;
+        }
+        let board = *game.board();
+        let playable: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|&c| board.can_play(c))
+            .collect();
+        for threshold in [1, 0] {
+            for &col in &playable {
+                if self.column_reaches(&board, col, threshold) {
+                    return Some((col, Outcome::of_score(threshold)));
+                }
+            }
+        }
+        Some((playable[0], Outcome::Loss))
+    }
+
+    /// experimental: exact best column
+    pub fn exact_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, i32)> {
+        let score = self.solve(game);
+        let board = *game.board();
+        let col = order
+            .iter()
+            .copied()
+            .filter(|&c| board.can_play(c))
+            .find(|&c| self.column_reaches(&board, c, score))?;
+        Some((col, score))
+    }
+
+    /// Whether playing `col` scores at least `threshold` for the side to move.
+    fn column_reaches(&mut self, board: &Bitboard, col: usize, threshold: i32) -> bool {
+        if board.is_winning_move(col) {
+            return win_now_score(board.moves) >= threshold;
+        }
+        let mut child = *board;
+        child.play(board.drop_cell(col));
+        -self.search(&child, -threshold, 1 - threshold) >= threshold
+    }
+
     /// Scores each playable column, searching children within `lo..=hi` (see `search`).
     fn score_columns(&mut self, game: &Connect4, lo: i32, hi: i32) -> [Option<i32>; WIDTH] {
         let mut scores = [None; WIDTH];
@@ -213,14 +257,9 @@ impl Solver {
         // The opponent cannot win with its next stone, nor we with ours: bound the score.
         let mut floor = -(CELLS as i32 - 2 - moves) / 2;
         let mut ceiling = (CELLS as i32 - 1 - moves) / 2;
-        if board.claimeven_holds() {
-            // The first player cannot win: at most a draw for it, at least one for the second.
-            if moves % 2 == 0 {
-                ceiling = 0;
-            } else {
-                floor = 0;
-            }
-        }
+        let (follow_floor, follow_ceiling) = board.follow_up_bounds();
+        floor = floor.max(follow_floor.unwrap_or(floor));
+        ceiling = ceiling.min(follow_ceiling.unwrap_or(ceiling));
         // A position and its mirror image share an entry, its column stored as the smaller key's.
         let (key, mirrored) = symmetric_key(board.key());
         let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
