@@ -254,15 +254,19 @@ impl Solver {
         if moves >= CELLS as i32 - 2 {
             return 0; // neither side can complete four with the last two stones
         }
+        // A position and its mirror image share an entry, its column stored as the smaller key's.
+        let (key, mirrored) = symmetric_key(board.key());
+        // The entry is far away in memory: start loading it, then do what needs no memory.
+        self.table.prefetch(key);
         // The opponent cannot win with its next stone, nor we with ours: bound the score.
         let mut floor = -(CELLS as i32 - 2 - moves) / 2;
         let mut ceiling = (CELLS as i32 - 1 - moves) / 2;
         let (follow_floor, follow_ceiling) = board.follow_up_bounds();
         floor = floor.max(follow_floor.unwrap_or(floor));
         ceiling = ceiling.min(follow_ceiling.unwrap_or(ceiling));
-        // A position and its mirror image share an entry, its column stored as the smaller key's.
-        let (key, mirrored) = symmetric_key(board.key());
-        let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
+        if alpha.max(floor) >= beta.min(ceiling) {
+            return alpha.max(floor).min(ceiling);
+        }
         let entry = self.table.get(key);
         match entry.map(|e| e.bound) {
             Some(Bound::Lower(score)) => floor = floor.max(score),
@@ -274,11 +278,15 @@ impl Solver {
         if alpha >= beta {
             return alpha.min(ceiling);
         }
-        let hint = entry.and_then(|e| e.best).map(orient);
-        let sorter = order_moves(board, candidates, hint);
-        for cell in sorter.iter() {
+        let mut rest = candidates;
+        while rest != 0 {
+            let cell = rest & rest.wrapping_neg();
+            rest ^= cell;
             self.table.prefetch(symmetric_key(board.child_key(cell)).0);
         }
+        let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
+        let hint = entry.and_then(|e| e.best).map(orient);
+        let sorter = order_moves(board, candidates, hint);
         let mut best = hint;
         let mut cutoff = if moves < ETC_MAX_MOVES {
             self.known_cutoff(board, &sorter, beta)
