@@ -1,29 +1,25 @@
-//! The perfect connect-four player: [`rzero_games::connect4::Solver`] as a [`Bot`].
+//! The perfect connect-four player: [`rzero_games::connect4::Solver::perfect_move`] as a [`Bot`].
 //!
-//! Early positions take the solver a long time (tens of seconds around ply 4 on one core), so
-//! one solver and its transposition table serve every player of the process: what one game
-//! learns speeds up the next. The empty board is not searched: its column scores are known
-//! (Pons: -2 -1 0 1 0 -1 -2, so only the centre wins).
+//! One solver and its transposition table serve every player of the process: what one move or
+//! game learns speeds up the next (the positions after a proven move are mostly in the table).
 
 use std::sync::{Mutex, OnceLock};
 
+use rand::SeedableRng;
 use rand::rngs::SmallRng;
-use rand::{Rng, SeedableRng};
+use rand::seq::SliceRandom;
+use rzero_engine::Game;
 use rzero_engine::bot::{Bot, BotError, Decision};
-use rzero_engine::{Game, Player};
 use rzero_games::connect4::{Connect4, Outcome, Solver};
-
-/// The centre column, the first player's only winning move.
-const CENTRE: usize = 3;
 
 fn shared() -> &'static Mutex<Solver> {
     static SOLVER: OnceLock<Mutex<Solver>> = OnceLock::new();
     SOLVER.get_or_init(|| Mutex::new(Solver::new()))
 }
 
-/// Plays uniformly among the moves that keep the best outcome (win, else draw), seeded; in a
-/// lost position, among the moves that lose slowest, so that a fallible opponent must still
-/// find the win.
+/// Plays a move keeping the best outcome (win, else draw), seeded uniformly among those the
+/// solver tries; in a lost position, one of the moves that lose slowest, so that a fallible
+/// opponent must still find the win.
 #[derive(Debug)]
 pub struct Connect4Solver {
     rng: SmallRng,
@@ -38,30 +34,13 @@ impl Connect4Solver {
     }
 }
 
-/// The value for the side to move of a position whose opponent's outcome is `outcome`.
-fn value_against(outcome: Outcome) -> f32 {
+/// The value for the side to move of a position whose outcome for it is `outcome`.
+fn value_of(outcome: Outcome) -> f32 {
     match outcome {
-        Outcome::Win => -1.0,
+        Outcome::Win => 1.0,
         Outcome::Draw => 0.0,
-        Outcome::Loss => 1.0,
+        Outcome::Loss => -1.0,
     }
-}
-
-/// The best moves of `game` and its value for the side to move.
-fn solve(game: &Connect4) -> (Vec<usize>, f32) {
-    if game.ply() == 0 && game.to_move() == Player::First {
-        return (vec![CENTRE], 1.0);
-    }
-    let mut solver = shared().lock().unwrap_or_else(|e| e.into_inner());
-    let best = solver.outcome_actions(game);
-    let mut child = *game;
-    child.play(best[0]);
-    let value = value_against(solver.solve_outcome(&child));
-    if value < 0.0 {
-        // Every move loses: the exact scores tell which lose last.
-        return (solver.best_actions(game), value);
-    }
-    (best, value)
 }
 
 impl Bot<Connect4> for Connect4Solver {
@@ -70,16 +49,16 @@ impl Bot<Connect4> for Connect4Solver {
     }
 
     fn choose(&mut self, game: &Connect4) -> Result<Decision, BotError> {
-        if game.status().is_over() {
-            return Err(BotError::GameOver);
-        }
-        let (best, value) = solve(game);
-        let action = best[self.rng.random_range(0..best.len())];
-        let share = 1.0 / best.len() as f32;
+        let mut order: Vec<usize> = (0..game.num_actions()).collect();
+        order.shuffle(&mut self.rng);
+        let mut solver = shared().lock().unwrap_or_else(|e| e.into_inner());
+        let (action, outcome) = solver
+            .perfect_move(game, &order)
+            .ok_or(BotError::GameOver)?;
         Ok(Decision {
             action,
-            value: Some(value),
-            top: best.iter().map(|&a| (a, share)).collect(),
+            value: Some(value_of(outcome)),
+            top: vec![(action, 1.0)],
             pv: vec![action],
         })
     }
@@ -113,5 +92,22 @@ mod tests {
             assert_eq!(scores[decision.action], best.copied(), "seed {seed}");
             assert_eq!(decision.value, Some(-1.0));
         }
+    }
+
+    #[test]
+    fn seeds_choose_among_the_winning_moves() {
+        // Columns 2, 3 and 6 win; 1, 4, 5 and 7 lose.
+        let game = Connect4::from_moves("64115442265757253615").unwrap();
+        let winning = [1, 2, 5];
+        let mut chosen = Vec::new();
+        for seed in 0..16 {
+            let decision = Connect4Solver::new(seed).choose(&game).unwrap();
+            assert!(winning.contains(&decision.action), "seed {seed}");
+            assert_eq!(decision.value, Some(1.0));
+            chosen.push(decision.action);
+        }
+        chosen.sort_unstable();
+        chosen.dedup();
+        assert!(chosen.len() > 1, "always {chosen:?}");
     }
 }

@@ -5,6 +5,7 @@
 //! a full board without one is a draw.
 
 mod board;
+pub mod book;
 mod display;
 mod move_order;
 mod notation;

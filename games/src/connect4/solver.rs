@@ -1,7 +1,10 @@
 //! A perfect connect-four solver in the style of Pascal Pons': bitboard negamax with alpha-beta,
-//! a transposition table of lower and upper bounds, pruning of moves that lose at once, moves
-//! ordered by the winning cells they create (centre first on ties), and an outer search that
-//! narrows the score with null windows.
+//! a transposition table of lower and upper bounds (mirror images sharing an entry, with the
+//! column that proved the bound tried first next time), pruning of moves that lose at once,
+//! moves ordered by the winning cells they create (centre first on ties), bounds from follow-up
+//! strategies (Allis' claimeven), enhanced transposition cutoffs, and an outer search that
+//! narrows the score with null windows. [`Solver::perfect_move`] plays: it takes the first
+//! moves from an opening book and otherwise tests one column after another.
 //!
 //! Scores follow Pons (see `shared/data/connect4/README.md`): from the side to move's point of
 //! view, positive when it wins, `22 - ` the winner's stone count at the end (so a quicker win
@@ -14,6 +17,7 @@ use rzero_engine::{Action, Game, Status};
 
 use super::Connect4;
 use super::board::{Bitboard, CELLS, WIDTH, column_mask, column_of, symmetric_key};
+use super::book::{BOOK_PLY, book_move};
 use super::move_order::{CENTRE_FIRST, MoveSorter};
 use super::table::{Bound, Table};
 
@@ -147,37 +151,59 @@ impl Solver {
             .map(|s| s.map(Outcome::of_score))
     }
 
-    /// A column keeping the best outcome, and that outcome, trying columns in `order`
-    /// (experimental).
-    pub fn keeping_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, Outcome)> {
+    /// The move of a perfect player and the outcome it keeps: a winning move if there is one,
+    /// else a drawing move, else a move losing as late as possible, so that a fallible opponent
+    /// must still find the win. Among several, the first in `order` (a permutation of the
+    /// columns): a random order makes a uniformly random choice, except in the opening book's
+    /// positions of four stones, which keep one best move. `None` once the game is over.
+    ///
+    /// Cheaper than [`Solver::outcome_actions`]: null-window tests of one column after another
+    /// stop at the first that keeps the outcome, and only a lost position needs exact scores.
+    /// The first moves come from the book.
+    pub fn perfect_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, Outcome)> {
         if game.status().is_over() {
             return None;
         }
-        let board = *game.board();
+        let board = game.board();
+        if board.moves <= BOOK_PLY {
+            return book_move(board, order);
+        }
         let playable: Vec<usize> = order
             .iter()
             .copied()
             .filter(|&c| board.can_play(c))
             .collect();
-        for threshold in [1, 0] {
-            for &col in &playable {
-                if self.column_reaches(&board, col, threshold) {
-                    return Some((col, Outcome::of_score(threshold)));
-                }
+        for (threshold, outcome) in [(1, Outcome::Win), (0, Outcome::Draw)] {
+            if let Some(&col) = playable
+                .iter()
+                .find(|&&col| self.column_reaches(board, col, threshold))
+            {
+                return Some((col, outcome));
             }
         }
-        Some((playable[0], Outcome::Loss))
+        let score = self.search(board, -SCORE_BOUND, -1);
+        let col = playable
+            .into_iter()
+            .find(|&col| self.column_reaches(board, col, score))?;
+        Some((col, Outcome::Loss))
     }
 
-    /// experimental: exact best column
-    pub fn exact_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, i32)> {
-        let score = self.solve(game);
-        let board = *game.board();
+    /// The exact score of an unfinished `game` and the first column in `order` reaching it.
+    pub(super) fn best_column(
+        &mut self,
+        game: &Connect4,
+        order: &[usize],
+    ) -> Option<(Action, i32)> {
+        if game.status().is_over() {
+            return None;
+        }
+        let board = game.board();
+        let score = self.search(board, -SCORE_BOUND, SCORE_BOUND);
         let col = order
             .iter()
             .copied()
             .filter(|&c| board.can_play(c))
-            .find(|&c| self.column_reaches(&board, c, score))?;
+            .find(|&col| self.column_reaches(board, col, score))?;
         Some((col, score))
     }
 
