@@ -1,7 +1,10 @@
 //! A perfect connect-four solver in the style of Pascal Pons': bitboard negamax with alpha-beta,
-//! a transposition table of lower and upper bounds, pruning of moves that lose at once, moves
-//! ordered by the winning cells they create (centre first on ties), and an outer search that
-//! narrows the score with null windows.
+//! a transposition table of lower and upper bounds (mirror images sharing an entry, with the
+//! column that proved the bound tried first next time), pruning of moves that lose at once,
+//! moves ordered by the winning cells they create (centre first on ties), bounds from follow-up
+//! strategies (Allis' claimeven), enhanced transposition cutoffs, and an outer search that
+//! narrows the score with null windows. [`Solver::perfect_move`] plays: it takes the first
+//! moves from an opening book and otherwise tests one column after another.
 //!
 //! Scores follow Pons (see `data/connect4/README.md`): from the side to move's point of
 //! view, positive when it wins, `22 - ` the winner's stone count at the end (so a quicker win
@@ -14,6 +17,7 @@ use rzero_engine::{Action, Game, Status};
 
 use super::Connect4;
 use super::board::{Bitboard, CELLS, WIDTH, column_mask, column_of, symmetric_key};
+use super::book::{BOOK_PLY, book_move};
 use super::move_order::{CENTRE_FIRST, MoveSorter};
 use super::table::{Bound, Table};
 
@@ -147,6 +151,72 @@ impl Solver {
             .map(|s| s.map(Outcome::of_score))
     }
 
+    /// The move of a perfect player and the outcome it keeps: a winning move if there is one,
+    /// else a drawing move, else a move losing as late as possible, so that a fallible opponent
+    /// must still find the win. Among several, the first in `order` (a permutation of the
+    /// columns): a random order makes a uniformly random choice, except in the opening book's
+    /// positions of four stones, which keep one best move. `None` once the game is over.
+    ///
+    /// Cheaper than [`Solver::outcome_actions`]: null-window tests of one column after another
+    /// stop at the first that keeps the outcome, and only a lost position needs exact scores.
+    /// The first moves come from the book.
+    pub fn perfect_move(&mut self, game: &Connect4, order: &[usize]) -> Option<(Action, Outcome)> {
+        if game.status().is_over() {
+            return None;
+        }
+        let board = game.board();
+        if board.moves <= BOOK_PLY {
+            return book_move(board, order);
+        }
+        let playable: Vec<usize> = order
+            .iter()
+            .copied()
+            .filter(|&c| board.can_play(c))
+            .collect();
+        for (threshold, outcome) in [(1, Outcome::Win), (0, Outcome::Draw)] {
+            if let Some(&col) = playable
+                .iter()
+                .find(|&&col| self.column_reaches(board, col, threshold))
+            {
+                return Some((col, outcome));
+            }
+        }
+        let score = self.search(board, -SCORE_BOUND, -1);
+        let col = playable
+            .into_iter()
+            .find(|&col| self.column_reaches(board, col, score))?;
+        Some((col, Outcome::Loss))
+    }
+
+    /// The exact score of an unfinished `game` and the first column in `order` reaching it.
+    pub(super) fn best_column(
+        &mut self,
+        game: &Connect4,
+        order: &[usize],
+    ) -> Option<(Action, i32)> {
+        if game.status().is_over() {
+            return None;
+        }
+        let board = game.board();
+        let score = self.search(board, -SCORE_BOUND, SCORE_BOUND);
+        let col = order
+            .iter()
+            .copied()
+            .filter(|&c| board.can_play(c))
+            .find(|&col| self.column_reaches(board, col, score))?;
+        Some((col, score))
+    }
+
+    /// Whether playing `col` scores at least `threshold` for the side to move.
+    fn column_reaches(&mut self, board: &Bitboard, col: usize, threshold: i32) -> bool {
+        if board.is_winning_move(col) {
+            return win_now_score(board.moves) >= threshold;
+        }
+        let mut child = *board;
+        child.play(board.drop_cell(col));
+        -self.search(&child, -threshold, 1 - threshold) >= threshold
+    }
+
     /// Scores each playable column, searching children within `lo..=hi` (see `search`).
     fn score_columns(&mut self, game: &Connect4, lo: i32, hi: i32) -> [Option<i32>; WIDTH] {
         let mut scores = [None; WIDTH];
@@ -210,20 +280,19 @@ impl Solver {
         if moves >= CELLS as i32 - 2 {
             return 0; // neither side can complete four with the last two stones
         }
+        // A position and its mirror image share an entry, its column stored as the smaller key's.
+        let (key, mirrored) = symmetric_key(board.key());
+        // The entry is far away in memory: start loading it, then do what needs no memory.
+        self.table.prefetch(key);
         // The opponent cannot win with its next stone, nor we with ours: bound the score.
         let mut floor = -(CELLS as i32 - 2 - moves) / 2;
         let mut ceiling = (CELLS as i32 - 1 - moves) / 2;
-        if board.claimeven_holds() {
-            // The first player cannot win: at most a draw for it, at least one for the second.
-            if moves % 2 == 0 {
-                ceiling = 0;
-            } else {
-                floor = 0;
-            }
+        let (follow_floor, follow_ceiling) = board.follow_up_bounds();
+        floor = floor.max(follow_floor.unwrap_or(floor));
+        ceiling = ceiling.min(follow_ceiling.unwrap_or(ceiling));
+        if alpha.max(floor) >= beta.min(ceiling) {
+            return alpha.max(floor).min(ceiling);
         }
-        // A position and its mirror image share an entry, its column stored as the smaller key's.
-        let (key, mirrored) = symmetric_key(board.key());
-        let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
         let entry = self.table.get(key);
         match entry.map(|e| e.bound) {
             Some(Bound::Lower(score)) => floor = floor.max(score),
@@ -235,11 +304,15 @@ impl Solver {
         if alpha >= beta {
             return alpha.min(ceiling);
         }
-        let hint = entry.and_then(|e| e.best).map(orient);
-        let sorter = order_moves(board, candidates, hint);
-        for cell in sorter.iter() {
+        let mut rest = candidates;
+        while rest != 0 {
+            let cell = rest & rest.wrapping_neg();
+            rest ^= cell;
             self.table.prefetch(symmetric_key(board.child_key(cell)).0);
         }
+        let orient = |col: usize| if mirrored { WIDTH - 1 - col } else { col };
+        let hint = entry.and_then(|e| e.best).map(orient);
+        let sorter = order_moves(board, candidates, hint);
         let mut best = hint;
         let mut cutoff = if moves < ETC_MAX_MOVES {
             self.known_cutoff(board, &sorter, beta)
