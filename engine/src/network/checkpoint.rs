@@ -159,20 +159,48 @@ pub fn resume<G: Game>(
 ) -> Result<(Trainer, CheckpointMeta), NetError> {
     let (net, meta) = load(dir, game, expected, &Device::flex())?;
     let path = dir.join(OPTIMIZER_FILE);
+    let corrupt = |e: String| NetError(format!("corrupt optimizer state {}: {e}", path.display()));
     let optim = match fs::read(&path) {
-        Ok(bytes) => Some(
-            config
-                .build_optimizer()
-                .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
-                .map_err(|e| {
-                    NetError(format!("corrupt optimizer state {}: {e}", path.display()))
-                })?,
-        ),
+        Ok(bytes) => {
+            check_optimizer_state(&bytes).map_err(corrupt)?;
+            Some(
+                config
+                    .build_optimizer()
+                    .from_bytes(burn::tensor::Bytes::from_bytes_vec(bytes))
+                    .map_err(|e| corrupt(e.to_string()))?,
+            )
+        }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
         Err(e) => return Err(NetError(format!("cannot read {}: {e}", path.display()))),
     };
     let trainer = Trainer::from_parts(net, config, optim, meta.step)?;
     Ok((trainer, meta))
+}
+
+/// Refuses optimizer state that Burn's loader panics on (a tensor without a parameter id) or
+/// would misread (bytes that do not fill the tensor's shape).
+fn check_optimizer_state(bytes: &[u8]) -> Result<(), String> {
+    use burn::store::burn_pack::{Bytes, DType, Reader};
+    let tensors = Reader::from_bytes(Bytes::from_bytes_vec(bytes.to_vec()))
+        .and_then(Reader::into_tensors)
+        .map_err(|e| e.to_string())?;
+    for t in tensors {
+        if t.param_id.is_none() {
+            return Err(format!("tensor {} has no parameter id", t.name));
+        }
+        let want = t
+            .shape
+            .iter()
+            .try_fold(t.dtype.size(), |n, &d| n.checked_mul(d));
+        if !matches!(t.dtype, DType::QFloat(_)) && want != Some(t.byte_len()) {
+            return Err(format!(
+                "tensor {} has {} bytes for its shape",
+                t.name,
+                t.byte_len()
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Fails with one line naming the first mismatch between a checkpoint and what is asked for.
@@ -243,7 +271,8 @@ fn load_weights(dir: &Path, meta: &CheckpointMeta, device: &Device) -> Result<Ne
     meta.net.validate().map_err(corrupt)?;
     // The seed is irrelevant: every tensor is overwritten by the file.
     let mut net = Net::new(&meta.net, 0, device);
-    let mut store = SafetensorsStore::from_bytes(Some(bytes));
+    // Partial: a missing tensor comes back in `result` (one line below), not as a long summary.
+    let mut store = SafetensorsStore::from_bytes(Some(bytes)).allow_partial(true);
     let result = net
         .load_from(&mut store)
         .map_err(|e| corrupt(e.to_string()))?;
