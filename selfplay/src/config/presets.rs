@@ -156,7 +156,7 @@ fn connect4(size: usize) -> Config {
 /// board area.
 fn go(size: usize) -> Config {
     let mut c = base(GameKind::Go, size);
-    let cells = size * size;
+    let cells = size.saturating_mul(size);
     let large = size >= 7;
     c.game.komi = 7.5;
     c.run.iterations = 200;

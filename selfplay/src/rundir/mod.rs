@@ -286,7 +286,7 @@ impl RunDir {
     fn existing_checkpoint(&self, name: &str, source: PathBuf) -> Result<PathBuf, RunDirError> {
         let dir = self.checkpoints_dir().join(name);
         if name.is_empty() || name.contains(['/', '\\']) || !dir.is_dir() {
-            let message = format!("names `{name}`, which is not a checkpoint directory");
+            let message = format!("names {name:?}, which is not a checkpoint directory");
             return Err(RunDirError::Corrupt {
                 path: source,
                 message,
