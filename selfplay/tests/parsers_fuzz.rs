@@ -152,10 +152,10 @@ proptest! {
             Ok(config) => prop_assert!(config.validate().is_ok()),
             Err(e) => prop_assert!(!e.to_string().contains('\n'), "{}", e),
         }
-        if let Ok(text) = std::str::from_utf8(&bytes) {
-            if let Ok(config) = Config::from_toml(text, &path) {
-                prop_assert!(config.validate().is_ok());
-            }
+        if let Ok(text) = std::str::from_utf8(&bytes)
+            && let Ok(config) = Config::from_toml(text, &path)
+        {
+            prop_assert!(config.validate().is_ok());
         }
         prop_assert_eq!(snapshot(dir.path()), before);
     }

@@ -67,9 +67,10 @@ impl Clock {
             Some((time, _)) => time / MOVES_IN_MAIN_TIME + per_stone,
             None => main / MOVES_IN_MAIN_TIME + per_stone,
         };
-        // Keep a margin for the protocol round trip; `max` and `min` also tame NaN and infinity.
+        // Keep a margin for the protocol round trip. The clock holds finite times only, so
+        // `seconds` is not NaN (at worst infinite, which the cap takes).
         Some(Duration::from_secs_f64(
-            (seconds * 0.9).max(0.05).min(MAX_MOVE_SECONDS),
+            (seconds * 0.9).clamp(0.05, MAX_MOVE_SECONDS),
         ))
     }
 }
