@@ -12,7 +12,7 @@ use rzero_selfplay::config::resolve;
 use rzero_selfplay::replay::{
     CHUNK_FORMAT, ChunkHeader, ChunkSpec, ReplayError, read_chunk, read_header, write_chunk,
 };
-use rzero_selfplay::rundir::{RunDir, RunState};
+use rzero_selfplay::rundir;
 use rzero_selfplay::{Config, GameKind, Overrides};
 
 use fuzz::{damaged, noise, snapshot};
@@ -66,13 +66,13 @@ fn config_bytes() -> impl Strategy<Value = Vec<u8>> {
     ]
 }
 
-/// A run's file (under `RunDir::create`'s names) as created, for the tic-tac-toe preset.
+/// A run's file (under `rundir::create`'s names) as created, for the tic-tac-toe preset.
 fn created(name: &str) -> Vec<u8> {
     let config = Config::preset(GameKind::TicTacToe, None).unwrap();
     match name {
         "config.toml" => config.to_toml().into_bytes(),
         "state.json" => {
-            let state = serde_json::to_string_pretty(&RunState::new(&config)).unwrap();
+            let state = serde_json::to_string_pretty(&rundir::initial_state(&config)).unwrap();
             format!("{state}\n").into_bytes()
         }
         _ => b"iter-000000\n".to_vec(),
@@ -182,7 +182,7 @@ proptest! {
         let dir = common::tempdir();
         let root = dir.path().join("run");
         let config = Config::preset(GameKind::TicTacToe, None).unwrap();
-        let run = RunDir::create(&root, &config).unwrap();
+        let run = rundir::create(&root, &config).unwrap();
         for file in ["config.toml", "state.json"] {
             prop_assert_eq!(std::fs::read(root.join(file)).unwrap(), created(file));
         }
@@ -192,7 +192,7 @@ proptest! {
         if let Err(e) = run.latest_checkpoint() {
             prop_assert!(!e.to_string().contains('\n'), "{}", e);
         }
-        match RunDir::resume(&root, &Overrides::default()) {
+        match rundir::resume(&root, &Overrides::default()) {
             Err(e) => {
                 prop_assert!(!e.to_string().contains('\n'), "{}", e);
                 prop_assert_eq!(snapshot(dir.path()), before);
