@@ -9,6 +9,7 @@ use rzero_engine::bot::{Bot, MinimaxBot};
 use rzero_games::connect4::Connect4;
 use rzero_games::go::{Go, GoConfig, GoConfigError};
 use rzero_games::tictactoe::TicTacToe;
+use rzero_games::{GameKind, UnknownGame};
 
 use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
 use crate::formats::sgf::{GoGame, SgfError, write_go};
@@ -17,9 +18,9 @@ use crate::players::solver::Connect4Solver;
 /// Why a game cannot be set up as asked.
 #[derive(Debug, thiserror::Error)]
 pub enum GameError {
-    /// A name that is none of [`GAME_NAMES`].
-    #[error("unknown game '{0}' (expected {names})", names = GAME_NAMES.join(", "))]
-    Unknown(String),
+    /// A name that is no game's.
+    #[error(transparent)]
+    Unknown(#[from] UnknownGame),
     /// Another board size for a game with one size.
     #[error("{game} is played on size {size} only")]
     FixedSize {
@@ -225,28 +226,25 @@ pub enum GameChoice {
     Go(GoConfig),
 }
 
-/// The game names accepted by [`GameChoice::new`].
-pub const GAME_NAMES: [&str; 3] = ["tictactoe", "connect4", "go"];
-
 impl GameChoice {
-    /// The game called `name`, with `size` and `komi` where it has them.
+    /// The game `kind`, with `size` and `komi` where it has them.
     pub fn new(
-        name: &str,
+        kind: GameKind,
         size: Option<usize>,
         komi: Option<f32>,
     ) -> Result<GameChoice, GameError> {
         let fixed = |game: GameChoice, n: usize| match (size, komi) {
             (Some(s), _) if s != n => Err(GameError::FixedSize {
-                game: name.into(),
+                game: kind.name().into(),
                 size: n,
             }),
-            (_, Some(_)) => Err(GameError::NoKomi(name.into())),
+            (_, Some(_)) => Err(GameError::NoKomi(kind.name().into())),
             _ => Ok(game),
         };
-        match name {
-            "tictactoe" => fixed(GameChoice::TicTacToe, 3),
-            "connect4" => fixed(GameChoice::Connect4, 7),
-            "go" => {
+        match kind {
+            GameKind::TicTacToe => fixed(GameChoice::TicTacToe, 3),
+            GameKind::Connect4 => fixed(GameChoice::Connect4, 7),
+            GameKind::Go => {
                 let mut config = GoConfig::with_size(size.unwrap_or(9));
                 if let Some(k) = komi {
                     config.komi = k;
@@ -254,7 +252,6 @@ impl GameChoice {
                 config.validate()?;
                 Ok(GameChoice::Go(config))
             }
-            _ => Err(GameError::Unknown(name.into())),
         }
     }
 
@@ -265,23 +262,28 @@ impl GameChoice {
             config: config.clone(),
             source,
         };
-        match name {
-            "go" => {
+        match name.parse()? {
+            GameKind::Go => {
                 let config: GoConfig = serde_json::from_value(config.clone()).map_err(bad)?;
                 config.validate()?;
                 Ok(GameChoice::Go(config))
             }
-            _ => GameChoice::new(name, None, None),
+            kind => GameChoice::new(kind, None, None),
+        }
+    }
+
+    /// Which game this is.
+    pub fn kind(&self) -> GameKind {
+        match self {
+            GameChoice::TicTacToe => GameKind::TicTacToe,
+            GameChoice::Connect4 => GameKind::Connect4,
+            GameChoice::Go(_) => GameKind::Go,
         }
     }
 
     /// The game's name.
     pub fn name(&self) -> &'static str {
-        match self {
-            GameChoice::TicTacToe => TicTacToe::NAME,
-            GameChoice::Connect4 => Connect4::NAME,
-            GameChoice::Go(_) => Go::NAME,
-        }
+        self.kind().name()
     }
 
     /// The board side: the Go board's, 3 for tic-tac-toe, 7 (columns) for connect-four.

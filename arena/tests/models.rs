@@ -46,7 +46,7 @@ impl GameTask for Check {
 }
 
 fn game_of(model: &ShippedModel) -> GameChoice {
-    GameChoice::new(model.game, Some(model.size), None).unwrap()
+    GameChoice::new(model.game.parse().unwrap(), Some(model.size), None).unwrap()
 }
 
 #[test]
@@ -85,7 +85,7 @@ fn play_uses_the_strongest_model_in_the_terminal_and_over_gtp() {
 #[test]
 fn a_model_serves_only_its_own_board() {
     for size in 5..=9 {
-        let game = GameChoice::new("go", Some(size), None).unwrap();
+        let game = GameChoice::new(rzero_games::GameKind::Go, Some(size), None).unwrap();
         let spec = default_player(&game).unwrap();
         match strongest(&game) {
             Some(model) => assert!(spec.ends_with(model.options) && model.size == size),

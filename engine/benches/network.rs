@@ -1,5 +1,5 @@
 //! Network speed: inference positions/s at several batch sizes and training samples/s, for the
-//! default connect-four (2x6x7, 7 actions) and Go 9x9 (17x9x9, 82 actions) nets, with achieved
+//! connect-four 5x64 (2x6x7, 7 actions) and Go 9x9 6x64 (17x9x9, 82 actions) nets, the ONNX Runtime reference's, with achieved
 //! GFLOP/s (convolutions and linear layers; a training step counts as 3 forward passes).
 //!
 //! Each figure is the best of several timed trials: wall-clock throughput, and throughput per
@@ -270,6 +270,7 @@ fn main() {
             trial: Duration::from_secs(1),
         }
     };
+    // The sizes of the ONNX Runtime reference (`ort_c4_reference.py`), so figures compare.
     let nets = [
         (
             "c4",
@@ -279,7 +280,7 @@ fn main() {
                 width: 7,
             },
             7,
-            NetSize::default_for("connect4"),
+            NetSize::new(5, 64),
         ),
         (
             "go",
@@ -289,7 +290,7 @@ fn main() {
                 width: 9,
             },
             82,
-            NetSize::default_for("go"),
+            NetSize::new(6, 64),
         ),
     ];
     if !args.iter().any(|a| a == "--no-tune") {

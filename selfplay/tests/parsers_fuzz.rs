@@ -6,7 +6,7 @@ mod common;
 mod fuzz;
 
 use proptest::prelude::*;
-use rzero_engine::network::checkpoint::fnv1a;
+use rzero_engine::hash::fnv1a64;
 use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::config::resolve;
 use rzero_selfplay::replay::{
@@ -107,7 +107,7 @@ fn chunk_around(payload: &[u8], samples: u64, spec: &ChunkSpec) -> Vec<u8> {
         iteration: 1,
         samples,
         payload_len: payload.len() as u64,
-        checksum: fnv1a(payload),
+        checksum: fnv1a64(payload),
     };
     let header = bincode::serde::encode_to_vec(&header, bincode::config::standard()).unwrap();
     let mut bytes = b"RZREPLAY".to_vec();

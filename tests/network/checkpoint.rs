@@ -168,7 +168,7 @@ fn damaged_files_fail_with_one_clear_line() {
     ] {
         fs::write(dir.join(WEIGHTS_FILE), bad).unwrap();
         let mut meta: CheckpointMeta = serde_json::from_slice(&meta_text).unwrap();
-        meta.weights_hash = format!("{:016x}", checkpoint::fnv1a(bad));
+        meta.weights_hash = format!("{:016x}", rzero_engine::hash::fnv1a64(bad));
         fs::write(dir.join(META_FILE), serde_json::to_vec(&meta).unwrap()).unwrap();
         let e = load_error(&dir, &game, &config);
         assert!(e.starts_with("corrupt weights file") && one_line(&e), "{e}");

@@ -27,6 +27,7 @@ use rzero_arena::games::GameChoice;
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
 use rzero_arena::spec::parse_all;
+use rzero_games::GameKind;
 
 /// Default games per pairing, and the default cap of an SPRT match.
 const GAMES: u64 = 100;
@@ -52,7 +53,7 @@ struct Cli {
 struct MatchArgs {
     /// tictactoe, connect4 or go.
     #[arg(long, required = true)]
-    game: Option<String>,
+    game: Option<GameKind>,
     /// Go board size (default 9).
     #[arg(long)]
     size: Option<usize>,
@@ -182,8 +183,8 @@ fn main() -> ExitCode {
 }
 
 fn play(args: MatchArgs) -> Result<(), String> {
-    let name = args.game.as_deref().unwrap_or_default();
-    let game = GameChoice::new(name, args.size, args.komi)?;
+    let kind = args.game.ok_or("--game is required")?;
+    let game = GameChoice::new(kind, args.size, args.komi)?;
     let players = parse_all(&args.players)?;
     let sprt = match &args.sprt {
         Some(text) => Some(SprtOptions::parse(text, args.sprt_per_game)?),

@@ -20,6 +20,7 @@ use rzero_arena::session::{SessionOptions, run_session};
 use rzero_arena::spec::{AZ_SIMS, Kind, MCTS_SIMS, PlayerSpec};
 use rzero_engine::Player;
 use rzero_engine::network::checkpoint::read_meta;
+use rzero_games::GameKind;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
 enum Color {
@@ -33,7 +34,7 @@ enum Color {
 struct Cli {
     /// tictactoe, connect4 or go.
     #[arg(long, default_value = "connect4")]
-    game: String,
+    game: GameKind,
     /// Go board size (default 9).
     #[arg(long)]
     size: Option<usize>,
@@ -87,7 +88,7 @@ impl GameTask for Play {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
-    let game = GameChoice::new(&cli.game, cli.size, cli.komi)?;
+    let game = GameChoice::new(cli.game, cli.size, cli.komi)?;
     let default = cli.player.is_none();
     let text = match cli.player {
         Some(text) => text,

@@ -21,7 +21,7 @@ use std::sync::mpsc::channel;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rzero_engine::Game;
-use rzero_engine::network::checkpoint::fnv1a;
+use rzero_engine::hash::fnv1a64;
 
 use crate::formats::records::{self, GameRecord, RecordError, completed_indices};
 use crate::games::ArenaGame;
@@ -109,7 +109,7 @@ pub fn match_id<G: Game>(start: &G, options: &MatchOptions) -> String {
         options.openings,
         options.seed
     );
-    format!("m{:016x}", fnv1a(text.as_bytes()))
+    format!("m{:016x}", fnv1a64(text.as_bytes()))
 }
 
 /// The records of `path`, none if it does not exist; a cut-off last line is reported.

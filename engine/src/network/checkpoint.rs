@@ -18,10 +18,10 @@ use serde::{Deserialize, Serialize};
 
 use super::config::NetConfig;
 use super::error::NetError;
-pub use super::hash::fnv1a;
 use super::model::Net;
 use super::train::{TrainConfig, Trainer};
 use crate::game::Game;
+use crate::hash::fnv1a64;
 
 /// Weights file name inside a checkpoint directory.
 pub const WEIGHTS_FILE: &str = "model.safetensors";
@@ -81,7 +81,7 @@ pub fn config_hash<T: Serialize>(config: &T) -> String {
     let text = serde_json::to_value(config)
         .map(|v| v.to_string())
         .unwrap_or_default();
-    format!("{:016x}", fnv1a(text.as_bytes()))
+    format!("{:016x}", fnv1a64(text.as_bytes()))
 }
 
 /// Saves `net` (and `optimizer`, if given) as a checkpoint directory at `dir`, replacing any
@@ -101,7 +101,7 @@ pub fn save(
         .get_bytes()
         .map_err(|e| NetError(format!("cannot serialise weights: {e}")))?;
     let mut meta = meta.clone();
-    meta.weights_hash = format!("{:016x}", fnv1a(&weights));
+    meta.weights_hash = format!("{:016x}", fnv1a64(&weights));
     let meta_json = serde_json::to_vec_pretty(&meta)
         .map_err(|e| NetError(format!("cannot serialise checkpoint metadata: {e}")))?;
     let optimizer = optimizer
@@ -254,7 +254,7 @@ fn load_weights(dir: &Path, meta: &CheckpointMeta, device: &Device) -> Result<Ne
     let corrupt = |why: String| NetError(format!("corrupt weights file {}: {why}", path.display()));
     let bytes = fs::read(&path)
         .map_err(|e| NetError(format!("cannot read weights file {}: {e}", path.display())))?;
-    let hash = format!("{:016x}", fnv1a(&bytes));
+    let hash = format!("{:016x}", fnv1a64(&bytes));
     if hash != meta.weights_hash {
         return Err(corrupt(format!(
             "hash {hash} does not match {} in {META_FILE} ({} bytes)",

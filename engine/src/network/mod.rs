@@ -15,7 +15,7 @@
 //! Models carry no backend type: the device is picked at run time (`Device::flex()` on the CPU by
 //! default), so a GPU build only changes the device passed in.
 //!
-//! Modules depend downwards only: `hash`, `error` and `config` at the bottom, then `kernels`,
+//! Modules depend downwards only: `error` and `config` at the bottom, then `kernels`,
 //! `winograd`, `cpu`, `layers`, `model`, `fused`, `train`, `checkpoint`, and `cache` and
 //! `evaluator` on top.
 
@@ -30,7 +30,6 @@ mod cpu;
 mod error;
 pub mod evaluator;
 pub mod fused;
-mod hash;
 mod kernels;
 pub mod layers;
 pub mod model;

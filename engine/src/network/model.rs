@@ -18,8 +18,8 @@ use rand::rngs::SmallRng;
 use rand_distr::{Distribution, Normal};
 
 use super::config::NetConfig;
-use super::hash::fnv1a;
 use super::layers::{Taps, host_vec, input_rows, weight_matrix};
+use crate::hash::fnv1a64;
 
 /// A convolution without bias followed by batch normalisation.
 #[derive(Module, Debug)]
@@ -238,7 +238,7 @@ impl ModuleMapper for StableIds {
 
     fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
         let (_, value, mapper) = param.consume();
-        let id = fnv1a(self.path.join(".").as_bytes());
+        let id = fnv1a64(self.path.join(".").as_bytes());
         Param::from_mapped_value(ParamId::from(id), value, mapper)
     }
 }

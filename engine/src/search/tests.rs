@@ -187,7 +187,7 @@ fn a_time_budget_stops_the_search() {
     let mut config = SearchConfig::uct(u32::MAX);
     config.budget.time = Some(Duration::from_millis(30));
     let mut s = search(10_000, config);
-    let start = std::time::Instant::now();
+    let start = Instant::now();
     let r = s.run(&mut RolloutEvaluator::new(1, 1)).unwrap();
     assert!(start.elapsed() < Duration::from_secs(2));
     assert!(r.simulations > 0);

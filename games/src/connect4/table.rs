@@ -147,7 +147,7 @@ fn advise_huge_pages(slots: &[u64]) {
             fn madvise(addr: *mut u8, len: usize, advice: i32) -> i32;
         }
         let start = slots.as_ptr() as usize;
-        let end = start + std::mem::size_of_val(slots);
+        let end = start + size_of_val(slots);
         let first = start.next_multiple_of(HUGE_PAGE);
         let last = end / HUGE_PAGE * HUGE_PAGE;
         if first < last {
