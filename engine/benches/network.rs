@@ -1,6 +1,7 @@
 //! Network speed: inference positions/s at several batch sizes and training samples/s, for the
-//! connect-four 5x64 (2x6x7, 7 actions) and Go 9x9 6x64 (17x9x9, 82 actions) nets, the ONNX Runtime reference's, with achieved
-//! GFLOP/s (convolutions and linear layers; a training step counts as 3 forward passes).
+//! connect-four 5x64 (2x6x7, 7 actions) and Go 9x9 6x64 (17x9x9, 82 actions) nets of the ONNX
+//! Runtime reference, with achieved GFLOP/s (convolutions and linear layers; a training step
+//! counts as 3 forward passes).
 //!
 //! Each figure is the best of several timed trials: wall-clock throughput, and throughput per
 //! second of the process's CPU time (which discounts other load on a shared machine). Baselines
