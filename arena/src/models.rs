@@ -10,7 +10,8 @@
 
 use std::path::PathBuf;
 
-use rzero_engine::network::checkpoint::{META_FILE, WEIGHTS_FILE, fnv1a};
+use rzero_engine::hash::fnv1a64;
+use rzero_engine::network::checkpoint::{META_FILE, WEIGHTS_FILE};
 
 use crate::games::GameChoice;
 
@@ -78,7 +79,7 @@ pub fn strongest(game: &GameChoice) -> Option<&'static ShippedModel> {
 /// Writes `model`'s files into a directory of the temporary folder (once per weights hash)
 /// and returns it.
 pub fn unpack(model: &ShippedModel) -> Result<PathBuf, UnpackError> {
-    let hash = fnv1a(model.weights);
+    let hash = fnv1a64(model.weights);
     let dir = std::env::temp_dir().join(format!("rzero-model-{}-{hash:016x}", model.name));
     let fail = |source| UnpackError {
         name: model.name,

@@ -8,12 +8,12 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use proptest::prelude::*;
-use rzero_arena::statistics::elo::parse_pairwise_csv;
-use rzero_arena::games::GameChoice;
-use rzero_arena::matches::SprtOptions;
 use rzero_arena::formats::records::{EndReason, GameRecord, Outcome, Side, read_all};
 use rzero_arena::formats::sgf::{GoGame, write_go};
+use rzero_arena::games::GameChoice;
+use rzero_arena::matches::SprtOptions;
 use rzero_arena::spec::PlayerSpec;
+use rzero_arena::statistics::elo::parse_pairwise_csv;
 use rzero_games::go::GoConfig;
 
 /// Arbitrary bytes read lossily, arbitrary characters, or text made of a spec's own pieces.

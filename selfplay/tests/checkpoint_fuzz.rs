@@ -16,7 +16,7 @@ use std::sync::OnceLock;
 use proptest::prelude::*;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::{
-    self, CheckpointMeta, META_FILE, OPTIMIZER_FILE, WEIGHTS_FILE, fnv1a,
+    self, CheckpointMeta, META_FILE, OPTIMIZER_FILE, WEIGHTS_FILE,
 };
 use rzero_engine::network::{Batch, NetConfig, NetSize, TrainConfig, Trainer};
 use rzero_games::tictactoe::TicTacToe;
@@ -76,7 +76,7 @@ fn damaged_or_noise(bytes: Vec<u8>) -> impl Strategy<Value = Vec<u8>> {
 /// `meta` with its weights hash set to match `weights`.
 fn meta_for(meta: &[u8], weights: &[u8]) -> Vec<u8> {
     let mut meta: CheckpointMeta = serde_json::from_slice(meta).unwrap();
-    meta.weights_hash = format!("{:016x}", fnv1a(weights));
+    meta.weights_hash = format!("{:016x}", rzero_engine::hash::fnv1a64(weights));
     serde_json::to_vec(&meta).unwrap()
 }
 
