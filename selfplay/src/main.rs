@@ -199,19 +199,26 @@ fn td_command(task: TdRun) -> Result<Command, String> {
     }
     Ok(Command::Td(task))
 }
+
 /// Clap's message on one line: the error, then its possible values or tip if it has them.
 fn one_line(e: &clap::Error) -> String {
     let text = e.render().to_string();
     let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
     let first = lines.next().unwrap_or("bad arguments");
-    let first = first.strip_prefix("error: ").unwrap_or(first);
+    let mut first = first.strip_prefix("error: ").unwrap_or(first).to_owned();
+    // A line ending in `:` (missing arguments) names what it lists on the next one.
+    if first.ends_with(':')
+        && let Some(item) = lines.next()
+    {
+        first = format!("{first} {item}");
+    }
     let hint = lines.find_map(|l| {
         l.strip_prefix("tip: ")
             .or_else(|| l.strip_prefix('[').and_then(|l| l.strip_suffix(']')))
     });
     match hint {
         Some(hint) => format!("{first} ({hint})"),
-        None => first.to_owned(),
+        None => first,
     }
 }
 
