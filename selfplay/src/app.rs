@@ -1,4 +1,5 @@
-//! The commands behind the command line: start a run, resume one, plot one.
+//! The commands behind the command line: start a run, resume one, plot one, play or train
+//! for a scaled-out run.
 
 use std::path::PathBuf;
 
@@ -10,13 +11,14 @@ use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
 use crate::budget::Budget;
-use crate::config::{self, ConfigError, GameKind, Overrides};
+use crate::config::{self, Config, ConfigError, GameKind, Overrides};
 use crate::error::Error;
 use crate::iteration::AlphaZeroStep;
 use crate::progress::Progress;
 use crate::rundir;
+use crate::scaleout::{self, ActorOptions, LearnerOptions};
 use crate::td0::{self, TdRun};
-use crate::training_loop::{self, Session};
+use crate::training_loop::{self, Publish, Session};
 
 /// What `selfplay` was asked to do.
 #[derive(Clone, PartialEq, Debug)]
@@ -44,6 +46,10 @@ pub enum Command {
         /// The run directory.
         dir: PathBuf,
     },
+    /// Play games for a scaled-out run.
+    Actor(ActorOptions),
+    /// Train a scaled-out run.
+    Learner(LearnerOptions),
 }
 
 /// Carries out `command`; `progress` turns the terminal progress bars on. Messages for the user
@@ -118,28 +124,63 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
             }
             Ok(())
         }
+        Command::Actor(options) => scaleout::run_actor(options),
+        Command::Learner(options) => scaleout::run_learner(options, progress),
     }
 }
 
-/// Trains the session's game.
-fn train(session: Session, progress: bool) -> Result<(), Error> {
-    match session.config.game.name {
-        GameKind::TicTacToe => train_game(&TicTacToe::default(), session, progress),
-        GameKind::Connect4 => train_game(&Connect4::default(), session, progress),
+/// Work that needs the configured game's type.
+pub(crate) trait ForGame {
+    /// Does the work on `game`.
+    fn run<G: Oracle>(self, game: &G) -> Result<(), Error>;
+}
+
+/// Runs `job` on the game `config` names.
+pub(crate) fn for_game<J: ForGame>(config: &Config, job: J) -> Result<(), Error> {
+    match config.game.name {
+        GameKind::TicTacToe => job.run(&TicTacToe::default()),
+        GameKind::Connect4 => job.run(&Connect4::default()),
         GameKind::Go => {
-            let go = Go::try_new(session.config.go_config())
-                .map_err(|e| ConfigError::Invalid(e.to_string()))?;
-            train_game(&go, session, progress)
+            let go =
+                Go::try_new(config.go_config()).map_err(|e| ConfigError::Invalid(e.to_string()))?;
+            job.run(&go)
         }
     }
 }
 
-fn train_game<G: Oracle>(game: &G, mut session: Session, visible: bool) -> Result<(), Error> {
-    let checkpoint = session.run.state_checkpoint(&session.state)?;
-    let mut trainer = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
+/// Trains the session's game in this process.
+fn train(session: Session, progress: bool) -> Result<(), Error> {
+    let config = session.config.clone();
+    for_game(&config, SingleProcess { session, progress })
+}
+
+/// A single-process run: self-play and training here, nothing shared.
+struct SingleProcess {
+    session: Session,
+    progress: bool,
+}
+
+impl ForGame for SingleProcess {
+    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+        let session = self.session;
+        let checkpoint = session.run.state_checkpoint(&session.state)?;
+        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
+        train_step(game, session, step, &mut training_loop::Alone, self.progress)
+    }
+}
+
+/// Trains `session` with `step` until its budget is spent, handing what it writes to
+/// `publish`; says what it did.
+pub(crate) fn train_step<G: Oracle>(
+    game: &G,
+    mut session: Session,
+    mut step: AlphaZeroStep<G>,
+    publish: &mut dyn Publish,
+    visible: bool,
+) -> Result<(), Error> {
     let run = &session.config.run;
     let mut progress = Progress::new(Budget::new(run.iterations, run.hours), visible);
-    let result = training_loop::drive(game, &mut session, &mut trainer, &mut progress);
+    let result = training_loop::drive_shared(game, &mut session, &mut step, &mut progress, publish);
     progress.clear();
     let ran = result?;
     let done = session.state.iteration;

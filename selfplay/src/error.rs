@@ -32,6 +32,12 @@ pub enum Error {
     /// The TD(0) baseline failed.
     #[error(transparent)]
     Td(#[from] crate::td0::TdError),
+    /// The run's store cannot be used.
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    /// A scaled-out role cannot go on (a live lease, a bad name, ...).
+    #[error("{0}")]
+    Role(String),
     /// Any other I/O failure, with its path.
     #[error("{}: {source}", path.display())]
     Io {

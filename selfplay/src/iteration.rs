@@ -8,11 +8,13 @@
 //! With gating on, self-play keeps using the last accepted network while training goes on from
 //! the newest weights; a resumed run starts self-play from the latest checkpoint.
 
+use std::ops::Range;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 use rand::Rng;
+use rand::rngs::SmallRng;
 use rzero_engine::network::checkpoint;
 use rzero_engine::network::{
     EvalOptions, InferenceNet, NetConfig, NetEvaluator, OptimizerKind, SymmetryUse, TrainConfig,
@@ -25,6 +27,8 @@ use crate::config::{Config, Optimizer};
 use crate::evaluate::{match_score, net_bot, optimal_share};
 use crate::learn::{Diagnostics, MeanLosses, diagnose, draw_batch, train_steps};
 use crate::play_games::{PlaySettings, Played, play_games};
+use crate::progress::Progress;
+use crate::replay::Sample;
 use crate::seed::Stream;
 use crate::step::{IterationContext, IterationReport, Step, TrainError};
 
@@ -43,6 +47,68 @@ pub struct AlphaZeroStep<G: Game> {
     config_hash: String,
     /// The iteration last run (recorded in checkpoints).
     iteration: u64,
+    /// Where each iteration's new games come from.
+    source: Box<dyn GameSource<G>>,
+}
+
+/// An iteration's new games, with their counts in `metrics` (games, outcomes, self-play time).
+pub struct Gathered {
+    /// Game counts and self-play measurements.
+    pub metrics: IterationMetrics,
+    /// Plies played in all games.
+    pub plies: u64,
+    /// Their training samples.
+    pub samples: Vec<Sample>,
+}
+
+/// Where an iteration's new games come from: played here ([`LocalPlay`]), or by actors
+/// ([`crate::scaleout::Ingest`]).
+pub trait GameSource<G: Game> {
+    /// The new games of iteration `ctx.iteration`; `net` is the self-play network.
+    fn gather(
+        &mut self,
+        net: &InferenceNet,
+        ctx: &IterationContext<'_, G>,
+    ) -> Result<Gathered, TrainError>;
+
+    /// Whether training on the window as it was may run beside [`GameSource::gather`].
+    fn overlaps(&self, config: &Config) -> bool;
+}
+
+/// Self-play in this process, with the self-play network.
+pub struct LocalPlay;
+
+impl<G: Game> GameSource<G> for LocalPlay {
+    fn gather(
+        &mut self,
+        net: &InferenceNet,
+        ctx: &IterationContext<'_, G>,
+    ) -> Result<Gathered, TrainError> {
+        let config = ctx.config;
+        let games = config.selfplay.games_per_iteration as u64;
+        let first = ctx.iteration << 32;
+        let mut rng = ctx.rng(Stream::SelfPlay);
+        let (played, seconds) = play_batch(
+            ctx.game,
+            config,
+            net,
+            &mut rng,
+            first..first + games,
+            ctx.progress,
+        )?;
+        let metrics = game_metrics(&played, config, seconds);
+        let plies = played.games.iter().map(|g| g.plies).sum();
+        let samples = played.games.into_iter().flat_map(|g| g.samples).collect();
+        Ok(Gathered {
+            metrics,
+            plies,
+            samples,
+        })
+    }
+
+    fn overlaps(&self, config: &Config) -> bool {
+        config.selfplay.overlap_training
+    }
 }
 
 /// The architecture of `config.network` for `game`.
@@ -52,7 +118,7 @@ fn net_config<G: Game>(game: &G, config: &Config) -> NetConfig {
 
 /// The optimizer settings of `config.training` at learning rate `lr` (constant: the run's
 /// schedule is per iteration, applied by [`rzero_engine::network::Trainer::set_learning_rate`]).
-fn train_config(config: &Config, lr: f64) -> TrainConfig {
+pub(crate) fn train_config(config: &Config, lr: f64) -> TrainConfig {
     let t = &config.training;
     let optimizer = match t.optimizer {
         Optimizer::Sgd => OptimizerKind::Sgd {
@@ -98,7 +164,13 @@ impl<G: Oracle> AlphaZeroStep<G> {
             trainer,
             config_hash: config.hash_hex(),
             iteration,
+            source: Box::new(LocalPlay),
         })
+    }
+
+    /// Takes each iteration's new games from `source` instead of playing them here.
+    pub fn with_source(self, source: Box<dyn GameSource<G>>) -> AlphaZeroStep<G> {
+        AlphaZeroStep { source, ..self }
     }
 
     /// Runs one iteration: self-play, training on the window with the new games, evaluation.
@@ -109,24 +181,27 @@ impl<G: Oracle> AlphaZeroStep<G> {
         ctx: &mut IterationContext<'_, G>,
     ) -> Result<IterationReport, TrainError> {
         self.iteration = ctx.iteration;
-        let ((played, selfplay_seconds), trained) = if ctx.config.selfplay.overlap_training {
+        let (gathered, trained) = if self.source.overlaps(ctx.config) {
             let steps = ctx.config.training.steps_for(ctx.previous_samples as usize);
             let (trainer, best, shared) = (&mut self.trainer, &self.best, &*ctx);
-            let (played, trained) = std::thread::scope(|scope| {
+            let source = &mut self.source;
+            let (gathered, trained) = std::thread::scope(|scope| {
                 let training = scope.spawn(move || train(trainer, shared, steps));
-                let played = self_play(best, shared);
+                let gathered = source.gather(best, shared);
                 (
-                    played,
+                    gathered,
                     training.join().expect("the training thread panicked"),
                 )
             });
-            (played?, Some(trained?))
+            (gathered?, Some(trained?))
         } else {
-            (self_play(&self.best, ctx)?, None)
+            (self.source.gather(&self.best, ctx)?, None)
         };
-        let mut metrics = game_metrics(&played, ctx.config, selfplay_seconds);
-        let plies = played.games.iter().map(|g| g.plies).sum();
-        let samples: Vec<_> = played.games.into_iter().flat_map(|g| g.samples).collect();
+        let Gathered {
+            mut metrics,
+            plies,
+            samples,
+        } = gathered;
         let new_samples = samples.len();
         ctx.store_samples(samples)?;
         let trained = match trained {
@@ -204,14 +279,17 @@ impl<G: Oracle> AlphaZeroStep<G> {
     }
 }
 
-/// Plays an iteration's games with `net`; returns them and the seconds they took.
-fn self_play<G: Game>(
+/// Plays the games `ids` with `net` under `config`, drawing seeds from `rng`; returns them and
+/// the seconds they took. Each finished game is shown on `progress`.
+pub(crate) fn play_batch<G: Game>(
+    game: &G,
+    config: &Config,
     net: &InferenceNet,
-    ctx: &IterationContext<'_, G>,
+    rng: &mut SmallRng,
+    ids: Range<u64>,
+    progress: &Progress,
 ) -> Result<(Played, f64), TrainError> {
     let started = Instant::now();
-    let config = ctx.config;
-    let mut rng = ctx.rng(Stream::SelfPlay);
     let evaluators = (0..config.selfplay.threads.max(1))
         .map(|_| {
             let options = EvalOptions {
@@ -223,13 +301,10 @@ fn self_play<G: Game>(
                 seed: rng.random(),
                 ..EvalOptions::default()
             };
-            NetEvaluator::new(net.clone(), ctx.game, options)
+            NetEvaluator::new(net.clone(), game, options)
         })
         .collect::<Result<Vec<_>, _>>()?;
-    let games = config.selfplay.games_per_iteration as u64;
-    let first = ctx.iteration << 32;
     let (finished, positions) = (AtomicU64::new(0), AtomicU64::new(0));
-    let progress = ctx.progress;
     let on_game = |samples: usize| {
         let done = finished.fetch_add(1, Ordering::Relaxed) + 1;
         let seen = positions.fetch_add(samples as u64, Ordering::Relaxed) + samples as u64;
@@ -238,15 +313,7 @@ fn self_play<G: Game>(
     let settings = PlaySettings::new(&config.search);
     let seed = rng.random();
     let parallel = config.selfplay.parallel_games;
-    let played = play_games(
-        ctx.game,
-        &settings,
-        first..first + games,
-        parallel,
-        evaluators,
-        seed,
-        &on_game,
-    )?;
+    let played = play_games(game, &settings, ids, parallel, evaluators, seed, &on_game)?;
     Ok((played, started.elapsed().as_secs_f64()))
 }
 

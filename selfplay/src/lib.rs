@@ -13,6 +13,8 @@
 //!   self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps), [`evaluate`]
 //!   (matches, solved positions) and [`timed`] (network time);
 //! - [`td0`]: the tabular TD(0) baseline (`selfplay td0`);
+//! - [`scaleout`]: a run shared by machines, `selfplay learner` and `selfplay actor`, over a
+//!   [`store`] addressed by URL (a folder or S3);
 //! - [`app`]: the commands behind the command line, and [`error`] their error.
 
 pub mod app;
@@ -27,8 +29,10 @@ pub mod play_games;
 pub mod progress;
 pub mod replay;
 pub mod rundir;
+pub mod scaleout;
 pub mod seed;
 pub mod step;
+pub mod store;
 pub mod td0;
 pub mod timed;
 pub mod training_loop;

@@ -6,16 +6,25 @@
 //! selfplay resume RUN_DIR [--iterations N | --hours H] [--threads T]
 //! selfplay td0 --out DIR [--games N] [--alpha A] [--epsilon E] [--eval-every N] [--seed S]
 //! selfplay plot RUN_DIR
+//! selfplay learner --run URL [--game G ... as a start] [--work DIR] [--max-staleness N]
+//!          [--lease-seconds S]
+//! selfplay actor --run URL [--id NAME] [--games N] [--chunks N] [--threads T] [--cache DIR]
 //! ```
+//!
+//! A URL is a folder (a path or `file://`) or `s3://bucket/prefix` (endpoint and credentials
+//! from `AWS_ENDPOINT`, `AWS_ACCESS_KEY_ID`, `AWS_SECRET_ACCESS_KEY`, `AWS_REGION`,
+//! `AWS_ALLOW_HTTP`).
 //!
 //! Every failure is one line, `selfplay: ...`, and a non-zero exit status (2 for bad usage).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
 use rzero_engine::td::TdConfig;
 use rzero_selfplay::app::{self, Command};
+use rzero_selfplay::scaleout::{ActorOptions, LearnerOptions};
 use rzero_selfplay::td0::TdRun;
 use rzero_selfplay::{GameKind, Overrides};
 
@@ -33,6 +42,16 @@ struct Cli {
 /// Starting a run.
 #[derive(Args, Debug)]
 struct StartArgs {
+    /// Run directory to create (must not exist, or be empty).
+    #[arg(long, value_name = "RUN_DIR")]
+    out: Option<PathBuf>,
+    #[command(flatten)]
+    define: DefineArgs,
+}
+
+/// What a new run is: its game, configuration, budget and seed.
+#[derive(Args, Debug)]
+struct DefineArgs {
     /// Game to train: tictactoe, connect4 or go (or set [game] name in --config).
     #[arg(long)]
     game: Option<GameKind>,
@@ -42,9 +61,6 @@ struct StartArgs {
     /// Komi (Go only).
     #[arg(long, allow_negative_numbers = true)]
     komi: Option<f64>,
-    /// Run directory to create (must not exist, or be empty).
-    #[arg(long, value_name = "RUN_DIR")]
-    out: Option<PathBuf>,
     /// TOML file over the game's preset; it may set only some keys.
     #[arg(long, value_name = "FILE.toml")]
     config: Option<PathBuf>,
@@ -106,6 +122,47 @@ enum Sub {
         #[arg(value_name = "RUN_DIR")]
         dir: PathBuf,
     },
+    /// Train a run shared with actors: create it in URL (or resume it), take in the actors'
+    /// games, publish checkpoints and metrics. One learner per run.
+    Learner {
+        /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
+        #[arg(long, value_name = "URL")]
+        run: String,
+        /// A new run's definition (on resuming only the budget and threads may be given).
+        #[command(flatten)]
+        define: DefineArgs,
+        /// Local working copy of the run (default: under the temporary folder).
+        #[arg(long, value_name = "DIR")]
+        work: Option<PathBuf>,
+        /// Skip games played by a network more than this many iterations old.
+        #[arg(long, default_value_t = 4)]
+        max_staleness: u64,
+        /// Seconds the lease outlives a learner that stopped renewing it.
+        #[arg(long, default_value_t = 30.0)]
+        lease_seconds: f64,
+    },
+    /// Play games for a run shared with a learner, with its latest checkpoint, until the
+    /// run's budget is spent.
+    Actor {
+        /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
+        #[arg(long, value_name = "URL")]
+        run: String,
+        /// The actor's name (letters, digits, '-', '_'; default: the host name).
+        #[arg(long)]
+        id: Option<String>,
+        /// Games per chunk uploaded (default: the run's selfplay.parallel_games).
+        #[arg(long)]
+        games: Option<usize>,
+        /// Stop after this many chunks.
+        #[arg(long)]
+        chunks: Option<u64>,
+        /// Worker threads (default: the run's selfplay.threads).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Where fetched checkpoints are kept (default: under the temporary folder).
+        #[arg(long, value_name = "DIR")]
+        cache: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -137,6 +194,40 @@ fn command(cli: Cli) -> Result<Command, String> {
             overrides: budget.overrides(),
         }),
         Some(Sub::Plot { dir }) => Ok(Command::Plot { dir }),
+        Some(Sub::Learner {
+            run,
+            define,
+            work,
+            max_staleness,
+            lease_seconds,
+        }) => {
+            if !(lease_seconds.is_finite() && lease_seconds >= 1.0) {
+                return Err(format!("--lease-seconds {lease_seconds} must be at least 1"));
+            }
+            Ok(Command::Learner(LearnerOptions {
+                run,
+                work,
+                config_file: define.config.clone(),
+                overrides: define.overrides(),
+                max_staleness,
+                lease_ttl: Duration::from_secs_f64(lease_seconds),
+            }))
+        }
+        Some(Sub::Actor {
+            run,
+            id,
+            games,
+            chunks,
+            threads,
+            cache,
+        }) => Ok(Command::Actor(ActorOptions {
+            run,
+            id,
+            games,
+            chunks,
+            threads,
+            cache,
+        })),
         Some(Sub::Td0 {
             out,
             games,
@@ -166,22 +257,28 @@ impl BudgetArgs {
     }
 }
 
+impl DefineArgs {
+    /// The flags over a configuration that these set.
+    fn overrides(self) -> Overrides {
+        Overrides {
+            game: self.game,
+            size: self.size,
+            komi: self.komi,
+            seed: self.seed,
+            ..self.budget.overrides()
+        }
+    }
+}
+
 fn start_command(start: StartArgs) -> Result<Command, String> {
     let out = start.out.ok_or(
-        "pass --out RUN_DIR to start a run, or use `resume RUN_DIR`, `td0` or `plot RUN_DIR` \
-         (see --help)",
+        "pass --out RUN_DIR to start a run, or use `resume RUN_DIR`, `learner`, `actor`, `td0` \
+         or `plot RUN_DIR` (see --help)",
     )?;
-    let overrides = Overrides {
-        game: start.game,
-        size: start.size,
-        komi: start.komi,
-        seed: start.seed,
-        ..start.budget.overrides()
-    };
     Ok(Command::Start {
         out,
-        config_file: start.config,
-        overrides,
+        config_file: start.define.config.clone(),
+        overrides: start.define.overrides(),
     })
 }
 

@@ -36,6 +36,17 @@ pub enum TrainError {
     /// The samples could not be written.
     #[error(transparent)]
     Replay(#[from] crate::replay::ReplayError),
+    /// The run's store failed.
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    /// A run file could not be written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
     /// The network could not be saved or loaded.
     #[error("{}: {source}", path.display())]
     Checkpoint {

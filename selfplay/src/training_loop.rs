@@ -31,6 +31,40 @@ pub struct Session {
     pub state: RunState,
 }
 
+/// What the loop has just written into the run directory, for a [`Publish`]er to share.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Written {
+    /// The replay chunk of an iteration.
+    Chunk(u64),
+    /// `metrics.jsonl` and `metrics.csv`.
+    Metrics,
+    /// The checkpoint of an iteration, then `latest` and `state.json`.
+    Checkpoint(u64),
+}
+
+/// Shares what a run writes as it is written (a scaled-out learner uploads it to the run's
+/// store); the single-process run shares nothing.
+pub trait Publish {
+    /// Called after the loop has written `what` into `run`.
+    fn publish(&mut self, run: &RunDir, what: Written) -> Result<(), Error>;
+
+    /// Whether every iteration ends in a checkpoint (actors need each new network).
+    fn checkpoint_every_iteration(&self) -> bool;
+}
+
+/// A run that shares nothing.
+pub struct Alone;
+
+impl Publish for Alone {
+    fn publish(&mut self, _: &RunDir, _: Written) -> Result<(), Error> {
+        Ok(())
+    }
+
+    fn checkpoint_every_iteration(&self) -> bool {
+        false
+    }
+}
+
 /// Runs iterations of `step` on `game` until the budget is spent; returns how many ran.
 /// Warnings (skipped replay chunks) go to `progress`.
 pub fn drive<G: Game, S: Step<G>>(
@@ -38,6 +72,17 @@ pub fn drive<G: Game, S: Step<G>>(
     session: &mut Session,
     step: &mut S,
     progress: &mut Progress,
+) -> Result<u64, Error> {
+    drive_shared(game, session, step, progress, &mut Alone)
+}
+
+/// [`drive`], handing everything written to `publish`.
+pub fn drive_shared<G: Game, S: Step<G>>(
+    game: &G,
+    session: &mut Session,
+    step: &mut S,
+    progress: &mut Progress,
+    publish: &mut dyn Publish,
 ) -> Result<u64, Error> {
     let Session { run, config, state } = session;
     let budget = Budget::new(config.run.iterations, config.run.hours);
@@ -79,15 +124,20 @@ pub fn drive<G: Game, S: Step<G>>(
             stored: None,
         };
         let report = step.run_iteration(&mut ctx)?;
+        if ctx.stored.is_some() {
+            publish.publish(run, Written::Chunk(i))?;
+        }
         let stored = ctx.stored.unwrap_or(0);
         previous_samples = stored;
         let seconds = started.elapsed().as_secs_f64();
         let record = advance(state, config, report, stored, seconds);
         metrics::append(&run.metrics_jsonl(), &record)?;
         metrics::sync_csv(&run.metrics_jsonl(), &run.metrics_csv())?;
+        publish.publish(run, Written::Metrics)?;
         let last = budget.is_spent(state);
-        if last || config.training.is_checkpoint(i) {
+        if last || config.training.is_checkpoint(i) || publish.checkpoint_every_iteration() {
             previous = Some(checkpoint(run, step, state, i)?);
+            publish.publish(run, Written::Checkpoint(i))?;
         }
         progress.finish_iteration(&record);
         ran += 1;

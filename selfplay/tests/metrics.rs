@@ -39,6 +39,7 @@ fn record(iteration: u64) -> IterationMetrics {
         solver_optimal_share: None,
         accepted: (iteration % 2 == 1).then_some(true),
         elo: (iteration % 2 == 1).then_some(40.0 * i),
+        ..IterationMetrics::default()
     }
 }
 

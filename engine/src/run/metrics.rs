@@ -71,10 +71,19 @@ pub struct IterationMetrics {
     pub accepted: Option<bool>,
     /// Elo relative to the first checkpoint.
     pub elo: Option<f64>,
+    /// Scaled-out runs: actors whose chunks this iteration's new samples came from.
+    pub actors: Option<u64>,
+    /// Scaled-out runs: mean staleness of the new samples, in iterations (this iteration minus
+    /// the one whose network played them; 0 in a single-process run).
+    pub staleness_mean: Option<f64>,
+    /// Scaled-out runs: the largest staleness among the new samples.
+    pub staleness_max: Option<u64>,
+    /// Scaled-out runs: actor chunks skipped (damaged, another game's, or too stale).
+    pub chunks_skipped: Option<u64>,
 }
 
 /// The CSV columns, in the struct's order (a test checks they match its fields).
-pub const COLUMNS: [&str; 28] = [
+pub const COLUMNS: [&str; 32] = [
     "iteration",
     "iteration_seconds",
     "selfplay_seconds",
@@ -103,6 +112,10 @@ pub const COLUMNS: [&str; 28] = [
     "solver_optimal_share",
     "accepted",
     "elo",
+    "actors",
+    "staleness_mean",
+    "staleness_max",
+    "chunks_skipped",
 ];
 
 impl IterationMetrics {

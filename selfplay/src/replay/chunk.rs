@@ -124,6 +124,20 @@ pub fn write_chunk(
     iteration: u64,
     samples: &[Sample],
 ) -> Result<usize, ReplayError> {
+    let bytes = encode_chunk(spec, iteration, samples)?;
+    atomic::write(path, &bytes).map_err(|source| ReplayError::Io {
+        path: path.to_owned(),
+        source,
+    })?;
+    Ok(bytes.len())
+}
+
+/// The bytes of a chunk of `samples` of `iteration` (what [`write_chunk`] writes).
+pub fn encode_chunk(
+    spec: &ChunkSpec,
+    iteration: u64,
+    samples: &[Sample],
+) -> Result<Vec<u8>, ReplayError> {
     if let Some((index, s)) = samples.iter().enumerate().find(|(_, s)| !spec.fits(s)) {
         return Err(ReplayError::BadSample {
             index,
@@ -146,11 +160,7 @@ pub fn write_chunk(
     bytes.extend_from_slice(&(header.len() as u32).to_le_bytes());
     bytes.extend_from_slice(&header);
     bytes.extend_from_slice(&payload);
-    atomic::write(path, &bytes).map_err(|source| ReplayError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
-    Ok(bytes.len())
+    Ok(bytes)
 }
 
 /// Reads a chunk and checks it against `spec`, its length and its checksum.
@@ -159,11 +169,17 @@ pub fn read_chunk(path: &Path, spec: &ChunkSpec) -> Result<Chunk, ReplayError> {
         path: path.to_owned(),
         source,
     })?;
+    decode_chunk(&bytes, spec, path)
+}
+
+/// Decodes the bytes of a chunk and checks them against `spec`, their length and checksum;
+/// errors name `path` (the file or object they came from).
+pub fn decode_chunk(bytes: &[u8], spec: &ChunkSpec, path: &Path) -> Result<Chunk, ReplayError> {
     let corrupt = |reason: String| ReplayError::Corrupt {
         path: path.to_owned(),
         reason,
     };
-    let (header, payload) = split(&bytes).map_err(corrupt)?;
+    let (header, payload) = split(bytes).map_err(corrupt)?;
     if header.spec != *spec {
         return Err(ReplayError::WrongGame {
             path: path.to_owned(),

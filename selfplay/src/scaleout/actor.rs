@@ -1,0 +1,221 @@
+//! `selfplay actor --run URL`: plays games for a scaled-out run. Between chunks it reads the
+//! run's state (stopping when the run's budget is spent) and `latest`, and switches to a new
+//! checkpoint when one appears; each chunk is put whole under a name no other actor or session
+//! uses, so a killed actor loses only the games in flight.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use rzero_engine::hash::fnv1a64;
+use rzero_engine::network::{InferenceNet, NetConfig, Trainer, checkpoint};
+use rzero_engine::oracle::Oracle;
+use rzero_engine::run::RunState;
+
+use super::lease::hostname;
+use super::{ACTOR_CHUNKS, chunk_name, is_actor_id, now_ms};
+use crate::app::{ForGame, for_game};
+use crate::budget::Budget;
+use crate::config::Config;
+use crate::error::Error;
+use crate::iteration::{play_batch, train_config};
+use crate::progress::Progress;
+use crate::replay::{ChunkSpec, encode_chunk};
+use crate::seed::{self, Stream};
+use crate::step::TrainError;
+use crate::store::Store;
+
+/// What `selfplay actor` was asked to do.
+#[derive(Clone, PartialEq, Debug)]
+pub struct ActorOptions {
+    /// The run's URL.
+    pub run: String,
+    /// The actor's name in chunk names and metrics (default: the host name).
+    pub id: Option<String>,
+    /// Games per chunk (default: `selfplay.parallel_games`).
+    pub games: Option<usize>,
+    /// Stop after this many chunks (default: when the run's budget is spent).
+    pub chunks: Option<u64>,
+    /// Worker threads (default: the run's `selfplay.threads`).
+    pub threads: Option<usize>,
+    /// Where fetched checkpoints are kept (default: under the system's temporary folder).
+    pub cache: Option<PathBuf>,
+}
+
+/// How often an actor looks for a run that does not exist yet.
+const WAIT_FOR_RUN: Duration = Duration::from_millis(500);
+
+/// Runs the actor until the run's budget is spent (or `--chunks` are played).
+pub fn run_actor(options: ActorOptions) -> Result<(), Error> {
+    let id = options.id.clone().unwrap_or_else(hostname);
+    if !is_actor_id(&id) {
+        return Err(Error::Role(format!(
+            "--id {id:?}: use 1 to 64 letters, digits, '-' or '_'"
+        )));
+    }
+    let store = Store::open(&options.run)?;
+    let mut config = wait_for_config(&store)?;
+    if let Some(threads) = options.threads {
+        config.selfplay.threads = threads.max(1);
+    }
+    let job = Actor {
+        id,
+        store,
+        options,
+    };
+    for_game(&config.clone(), ActorJob { job, config })
+}
+
+/// The run's configuration, once a learner has created it.
+fn wait_for_config(store: &Store) -> Result<Config, Error> {
+    let mut told = false;
+    loop {
+        if let Some(bytes) = store.get("config.toml")? {
+            let text = String::from_utf8_lossy(&bytes);
+            let path = PathBuf::from(format!("{}/config.toml", store.url()));
+            return Ok(Config::from_toml(&text, &path)?);
+        }
+        if !told {
+            eprintln!(
+                "selfplay: actor: waiting for a learner to create {}",
+                store.url()
+            );
+            told = true;
+        }
+        std::thread::sleep(WAIT_FOR_RUN);
+    }
+}
+
+struct Actor {
+    id: String,
+    store: Store,
+    options: ActorOptions,
+}
+
+struct ActorJob {
+    job: Actor,
+    config: Config,
+}
+
+/// The network an actor plays with.
+struct Playing {
+    /// The checkpoint's name, `None` for the run's initial network.
+    checkpoint: Option<String>,
+    net: InferenceNet,
+    /// Iterations trained into it: what its chunks record.
+    version: u64,
+}
+
+impl ForGame for ActorJob {
+    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+        let ActorJob { job, config } = self;
+        let net_config = NetConfig::for_game(game, config.network);
+        let lr = config.training.learning_rate;
+        let initial = Trainer::new(net_config, train_config(&config, lr), config.run.seed)
+            .map_err(TrainError::from)?
+            .network();
+        let mut playing = Playing {
+            checkpoint: None,
+            net: initial,
+            version: 0,
+        };
+        let session = now_ms();
+        let budget = Budget::new(config.run.iterations, config.run.hours);
+        let progress = Progress::new(budget, false);
+        let games = job
+            .options
+            .games
+            .unwrap_or(config.selfplay.parallel_games)
+            .max(1) as u64;
+        let spec = ChunkSpec::of(game);
+        for seq in 0.. {
+            if job.options.chunks.is_some_and(|n| seq >= n) || job.run_is_over(&budget)? {
+                break;
+            }
+            job.refresh(game, &net_config, &mut playing)?;
+            let stream = config.run.seed ^ fnv1a64(job.id.as_bytes()) ^ session;
+            let mut rng = seed::rng(stream, seq, Stream::SelfPlay);
+            let first = seq << 24;
+            let ids = first..first + games;
+            let (played, seconds) =
+                play_batch(game, &config, &playing.net, &mut rng, ids, &progress)?;
+            let samples: Vec<_> = played.games.into_iter().flat_map(|g| g.samples).collect();
+            let bytes = encode_chunk(&spec, playing.version, &samples)?;
+            let name = chunk_name(&job.id, session, seq);
+            job.store.put(&format!("{ACTOR_CHUNKS}/{name}"), bytes)?;
+            eprintln!(
+                "selfplay: actor {}: {name}: {games} games, {} samples, network {} ({seconds:.1}s)",
+                job.id,
+                samples.len(),
+                playing.version
+            );
+        }
+        Ok(())
+    }
+}
+
+impl Actor {
+    /// Whether the learner has spent the run's budget.
+    fn run_is_over(&self, budget: &Budget) -> Result<bool, Error> {
+        let Some(bytes) = self.store.get("state.json")? else {
+            return Ok(false);
+        };
+        let state: RunState = serde_json::from_slice(&bytes).map_err(|e| {
+            Error::Role(format!("{}/state.json: {e}", self.store.url()))
+        })?;
+        let over = budget.is_spent(&state);
+        if over {
+            eprintln!(
+                "selfplay: actor {}: the run is over ({} iterations)",
+                self.id, state.iteration
+            );
+        }
+        Ok(over)
+    }
+
+    /// Switches to the run's latest checkpoint if it is not the one playing.
+    fn refresh<G: Oracle>(
+        &self,
+        game: &G,
+        net_config: &NetConfig,
+        playing: &mut Playing,
+    ) -> Result<(), Error> {
+        let Some(bytes) = self.store.get("latest")? else {
+            return Ok(());
+        };
+        let name = String::from_utf8_lossy(&bytes).trim().to_owned();
+        if playing.checkpoint.as_deref() == Some(name.as_str()) || name.contains(['/', '\\']) {
+            return Ok(());
+        }
+        let cache = self.options.cache.clone().unwrap_or_else(|| {
+            std::env::temp_dir().join(format!("rzero-actor-{}-{}", self.id, std::process::id()))
+        });
+        let dir = cache.join(&name);
+        let io = |source| Error::Io {
+            path: dir.clone(),
+            source,
+        };
+        if cache.exists() {
+            std::fs::remove_dir_all(&cache).map_err(io)?;
+        }
+        std::fs::create_dir_all(&dir).map_err(io)?;
+        let prefix = format!("checkpoints/{name}");
+        for file in self.store.list(&prefix)? {
+            if let Some(bytes) = self.store.get(&format!("{prefix}/{file}"))? {
+                std::fs::write(dir.join(&file), bytes).map_err(io)?;
+            }
+        }
+        let device = playing.net.device().clone();
+        let (net, meta) = checkpoint::load(&dir, game, net_config, &device).map_err(|source| {
+            TrainError::Checkpoint {
+                path: dir.clone(),
+                source,
+            }
+        })?;
+        *playing = Playing {
+            checkpoint: Some(name),
+            net: InferenceNet::from_net(&net, &device),
+            version: meta.iteration + 1,
+        };
+        Ok(())
+    }
+}

@@ -1,0 +1,250 @@
+//! The learner's source of games: the actors' chunks in the store, taken in once each.
+//!
+//! Each iteration takes in every chunk that has arrived, waiting until there are at least
+//! `selfplay.games_per_iteration` new games, and records the chunks it took in `replay/chunk-NNNNNN.sources`, so a resumed
+//! learner takes in neither less nor more. A damaged chunk, one of another game, or one played
+//! by a network more than `max_staleness` iterations old is skipped and counted, never trained
+//! on.
+
+use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use rzero_engine::network::InferenceNet;
+use rzero_engine::run::RunDir;
+use rzero_engine::run::metrics::IterationMetrics;
+use rzero_engine::{Game, atomic};
+
+use super::{ACTOR_CHUNKS, chunk_actor};
+use crate::iteration::{GameSource, Gathered};
+use crate::replay::{Sample, decode_chunk};
+use crate::step::{IterationContext, TrainError};
+use crate::store::Store;
+
+/// The actor chunks of a run, as the learner takes them in.
+pub struct Ingest {
+    store: Arc<Store>,
+    /// Chunks taken in (or skipped), by the iteration that took them.
+    taken: BTreeMap<u64, Vec<String>>,
+    /// The same, as one set.
+    seen: BTreeSet<String>,
+    max_staleness: u64,
+}
+
+/// The longest pause between two looks for new chunks.
+const MAX_POLL: Duration = Duration::from_secs(2);
+
+/// `replay/chunk-000012.sources`: the actor chunks iteration 12 took in.
+pub fn sources_path(run: &RunDir, iteration: u64) -> PathBuf {
+    run.chunk_path(iteration).with_extension("sources")
+}
+
+impl Ingest {
+    /// The source of the run in `store`, whose local copy `run` resumes at iteration `next`:
+    /// the chunks that iterations before it took in are not taken again.
+    pub fn new(
+        store: Arc<Store>,
+        run: &RunDir,
+        next: u64,
+        max_staleness: u64,
+    ) -> Result<Ingest, TrainError> {
+        let mut taken = BTreeMap::new();
+        for i in 0..next {
+            let path = sources_path(run, i);
+            match std::fs::read_to_string(&path) {
+                Ok(text) => {
+                    taken.insert(i, text.lines().map(str::to_owned).collect());
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(source) => return Err(TrainError::Io { path, source }),
+            }
+        }
+        let seen = taken.values().flatten().cloned().collect();
+        Ok(Ingest {
+            store,
+            taken,
+            seen,
+            max_staleness,
+        })
+    }
+
+    /// Removes the chunks taken in by iterations before `checkpointed` (whose checkpoints hold
+    /// what they taught): the store keeps only what a resumed learner may still need.
+    fn collect_garbage(&mut self, checkpointed: u64) -> Result<(), TrainError> {
+        let done: Vec<u64> = self.taken.range(..checkpointed).map(|(&i, _)| i).collect();
+        for i in done {
+            for name in self.taken.remove(&i).unwrap_or_default() {
+                self.store.delete(&format!("{ACTOR_CHUNKS}/{name}"))?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// What one iteration took in.
+#[derive(Default)]
+struct Intake {
+    names: Vec<String>,
+    samples: Vec<Sample>,
+    games: HashMap<(usize, u64), (u32, u32, f32)>,
+    actors: BTreeSet<String>,
+    staleness: Vec<u64>,
+    skipped: u64,
+}
+
+impl Intake {
+    /// Adds the samples of chunk `index`, played `staleness` iterations ago by `actor`.
+    fn add(&mut self, index: usize, actor: &str, staleness: u64, samples: Vec<Sample>) {
+        self.actors.insert(actor.to_owned());
+        for s in &samples {
+            // (first ply, last ply, outcome at the first ply) of each game.
+            let game = self
+                .games
+                .entry((index, s.game_id))
+                .or_insert((s.ply, s.ply, s.z));
+            if s.ply < game.0 {
+                (game.0, game.2) = (s.ply, s.z);
+            }
+            game.1 = game.1.max(s.ply);
+        }
+        self.staleness
+            .extend(std::iter::repeat_n(staleness, samples.len()));
+        self.samples.extend(samples);
+    }
+
+    /// Game counts and outcomes (the side to move at a game's first sample is the first
+    /// player on even plies), staleness, actors and skipped chunks.
+    fn metrics(&self, seconds: f64) -> (IterationMetrics, u64) {
+        let mut m = IterationMetrics {
+            selfplay_seconds: Some(seconds),
+            games: self.games.len() as u64,
+            actors: Some(self.actors.len() as u64),
+            chunks_skipped: Some(self.skipped),
+            ..IterationMetrics::default()
+        };
+        let mut plies = 0;
+        for &(first, last, z) in self.games.values() {
+            plies += u64::from(last - first + 1);
+            let first_player = if first % 2 == 0 { z } else { -z };
+            match first_player {
+                z if z > 0.0 => m.first_wins += 1,
+                z if z < 0.0 => m.second_wins += 1,
+                _ => m.draws += 1,
+            }
+        }
+        if !self.staleness.is_empty() {
+            let sum: u64 = self.staleness.iter().sum();
+            m.staleness_mean = Some(sum as f64 / self.staleness.len() as f64);
+            m.staleness_max = self.staleness.iter().copied().max();
+        }
+        (m, plies)
+    }
+}
+
+impl<G: Game> GameSource<G> for Ingest {
+    fn gather(
+        &mut self,
+        _net: &InferenceNet,
+        ctx: &IterationContext<'_, G>,
+    ) -> Result<Gathered, TrainError> {
+        let started = Instant::now();
+        self.collect_garbage(ctx.iteration)?;
+        let want = ctx.config.selfplay.games_per_iteration;
+        let mut intake = Intake::default();
+        let mut pause = Duration::from_millis(50);
+        let mut waiting_since = Instant::now();
+        while intake.games.len() < want {
+            let fresh: Vec<String> = self
+                .store
+                .list(ACTOR_CHUNKS)?
+                .into_iter()
+                .filter(|n| chunk_actor(n).is_some() && !self.seen.contains(n))
+                .collect();
+            if fresh.is_empty() {
+                if waiting_since.elapsed() > Duration::from_secs(60) {
+                    ctx.progress.println(&format!(
+                        "selfplay: iteration {}: waiting for actors ({} of {want} games)",
+                        ctx.iteration + 1,
+                        intake.games.len()
+                    ));
+                    waiting_since = Instant::now();
+                }
+                std::thread::sleep(pause);
+                pause = (pause * 2).min(MAX_POLL);
+                continue;
+            }
+            pause = Duration::from_millis(50);
+            // All that has arrived: actors faster than training make longer iterations
+            // (at the same ratio of training to new samples), not staler data.
+            for name in fresh {
+                self.take(&name, ctx, &mut intake)?;
+            }
+            let samples = intake.samples.len() as u64;
+            ctx.progress.games(intake.games.len() as u64, samples);
+        }
+        let path = sources_path(ctx.run, ctx.iteration);
+        let mut list = intake.names.join("\n");
+        list.push('\n');
+        atomic::write(&path, list.as_bytes()).map_err(|source| TrainError::Io {
+            path: path.clone(),
+            source,
+        })?;
+        self.taken.insert(ctx.iteration, std::mem::take(&mut intake.names));
+        let (metrics, plies) = intake.metrics(started.elapsed().as_secs_f64());
+        Ok(Gathered {
+            metrics,
+            plies,
+            samples: intake.samples,
+        })
+    }
+
+    fn overlaps(&self, _: &crate::Config) -> bool {
+        false
+    }
+}
+
+impl Ingest {
+    /// Takes in the chunk `name`, or skips and counts it (with a warning) when it cannot be
+    /// trained on.
+    fn take<G: Game>(
+        &mut self,
+        name: &str,
+        ctx: &IterationContext<'_, G>,
+        intake: &mut Intake,
+    ) -> Result<(), TrainError> {
+        let key = format!("{ACTOR_CHUNKS}/{name}");
+        self.seen.insert(name.to_owned());
+        intake.names.push(name.to_owned());
+        let Some(bytes) = self.store.get(&key)? else {
+            return Ok(()); // removed since it was listed
+        };
+        let shown = Path::new(self.store.url()).join(&key);
+        let skip = |intake: &mut Intake, why: String| {
+            intake.skipped += 1;
+            ctx.progress
+                .println(&format!("selfplay: warning: skipping {why}"));
+        };
+        match decode_chunk(&bytes, ctx.window.spec(), &shown) {
+            Err(e) => skip(intake, e.to_string()),
+            Ok(chunk) => {
+                let staleness = ctx.iteration.saturating_sub(chunk.header.iteration);
+                if staleness > self.max_staleness {
+                    let why = format!(
+                        "{}: played by the network of iteration {}, {staleness} iterations old \
+                         (at most {} are trained on)",
+                        shown.display(),
+                        chunk.header.iteration,
+                        self.max_staleness
+                    );
+                    skip(intake, why);
+                } else {
+                    let actor = chunk_actor(name).expect("listed chunks are actor chunks");
+                    let index = intake.names.len();
+                    intake.add(index, actor, staleness, chunk.samples);
+                }
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,150 @@
+//! `selfplay learner --run URL`: the one trainer of a scaled-out run. It works on a local copy
+//! of the run (created, or fetched from the store to resume), takes its games from the actors'
+//! chunks, and uploads every chunk, metrics record and checkpoint as the training loop writes
+//! them.
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Duration;
+
+use rzero_engine::hash::fnv1a64;
+use rzero_engine::oracle::Oracle;
+use rzero_engine::run::RunDir;
+
+use super::Ingest;
+use super::lease::Lease;
+use super::mirror::{Mirror, fetch_run, upload};
+use crate::app::{ForGame, for_game, train_step};
+use crate::config::{self, Overrides};
+use crate::error::Error;
+use crate::iteration::AlphaZeroStep;
+use crate::rundir;
+use crate::store::Store;
+use crate::training_loop::Session;
+
+/// What `selfplay learner` was asked to do.
+#[derive(Clone, PartialEq, Debug)]
+pub struct LearnerOptions {
+    /// The run's URL.
+    pub run: String,
+    /// The local working copy (default: a folder under the system's temporary one).
+    pub work: Option<PathBuf>,
+    /// A (partial) TOML config over the game's preset, for a new run.
+    pub config_file: Option<PathBuf>,
+    /// Flags over it (on resuming: the budget and threads only).
+    pub overrides: Overrides,
+    /// The most iterations a sample's network may lag the one trained.
+    pub max_staleness: u64,
+    /// How long the lease outlives a learner that stopped renewing it.
+    pub lease_ttl: Duration,
+}
+
+/// Runs the learner: takes the lease, creates or resumes the run, trains to the end of its
+/// budget, gives the lease up.
+pub fn run_learner(options: LearnerOptions, visible: bool) -> Result<(), Error> {
+    let store = Arc::new(Store::open(&options.run)?);
+    let lease = Lease::acquire(store.clone(), Store::open(&options.run)?, options.lease_ttl)?;
+    let work = options.work.clone().unwrap_or_else(|| {
+        let name = format!("rzero-learner-{:016x}", fnv1a64(options.run.as_bytes()));
+        std::env::temp_dir().join(name)
+    });
+    clear_work(&work)?;
+    let session = match store.get("state.json")? {
+        Some(state) => resume(&store, &work, state, &options.overrides)?,
+        None => create(&store, &work, &options)?,
+    };
+    let job = Learner {
+        session,
+        store,
+        lease,
+        max_staleness: options.max_staleness,
+        visible,
+    };
+    for_game(&job.session.config.clone(), job)
+}
+
+/// Empties the working copy: the store is the truth. Refuses a folder that holds something
+/// other than a run.
+fn clear_work(work: &Path) -> Result<(), Error> {
+    let io = |source| Error::Io {
+        path: work.to_owned(),
+        source,
+    };
+    if RunDir::open(work).is_ok() {
+        std::fs::remove_dir_all(work).map_err(io)?;
+    } else if work.exists() && std::fs::read_dir(work).map_err(io)?.next().is_some() {
+        return Err(Error::Role(format!(
+            "{}: the learner's working copy must be empty or an earlier copy of a run",
+            work.display()
+        )));
+    }
+    Ok(())
+}
+
+fn create(store: &Store, work: &Path, options: &LearnerOptions) -> Result<Session, Error> {
+    let config = config::resolve(options.config_file.as_deref(), &options.overrides)?;
+    let run = rundir::create(work, &config)?;
+    upload(store, run.root(), &run.config_path())?;
+    upload(store, run.root(), &run.state_path())?;
+    eprintln!(
+        "selfplay: learner: created run {} ({}, config hash {})",
+        store.url(),
+        config.game.name,
+        config.hash_hex()
+    );
+    let state = rundir::initial_state(&config);
+    Ok(Session { run, config, state })
+}
+
+fn resume(
+    store: &Store,
+    work: &Path,
+    state: Vec<u8>,
+    overrides: &Overrides,
+) -> Result<Session, Error> {
+    fetch_run(store, work, state)?;
+    let resumed = rundir::resume(work, overrides)?;
+    upload(store, work, &resumed.run.config_path())?;
+    eprintln!(
+        "selfplay: learner: resuming {} at iteration {}",
+        store.url(),
+        resumed.state.iteration + 1
+    );
+    Ok(Session {
+        run: resumed.run,
+        config: resumed.config,
+        state: resumed.state,
+    })
+}
+
+/// The learner's training, once the game is known.
+struct Learner {
+    session: Session,
+    store: Arc<Store>,
+    lease: Lease,
+    max_staleness: u64,
+    visible: bool,
+}
+
+impl ForGame for Learner {
+    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+        let Learner {
+            session,
+            store,
+            lease,
+            max_staleness,
+            visible,
+        } = self;
+        let checkpoint = session.run.state_checkpoint(&session.state)?;
+        let next = session.state.iteration;
+        let ingest = Ingest::new(store.clone(), &session.run, next, max_staleness)?;
+        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?
+            .with_source(Box::new(ingest));
+        let mut mirror = Mirror {
+            store,
+            lease,
+        };
+        train_step(game, session, step, &mut mirror, visible)?;
+        mirror.lease.release()
+    }
+}

@@ -1,0 +1,149 @@
+//! The deployment in `deploy/`: the Kubernetes manifests parse, run the image that the README
+//! page builds with the Dockerfile, and pass the roles arguments `selfplay` accepts.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use yaml_rust2::{Yaml, YamlLoader};
+
+fn deploy() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../deploy")
+}
+
+/// Every document of every manifest in `deploy/k8s`, with its file's name.
+fn documents() -> Vec<(String, Yaml)> {
+    let mut docs = Vec::new();
+    let mut files: Vec<PathBuf> = std::fs::read_dir(deploy().join("k8s"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    for path in files {
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        assert!(name.ends_with(".yaml"), "{name}: manifests are .yaml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let parsed = YamlLoader::load_from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        for doc in parsed {
+            assert!(doc["kind"].as_str().is_some(), "{name}: a document without a kind");
+            docs.push((name.clone(), doc));
+        }
+    }
+    docs
+}
+
+fn named<'a>(docs: &'a [(String, Yaml)], kind: &str, name: &str) -> &'a Yaml {
+    docs.iter()
+        .map(|(_, d)| d)
+        .find(|d| d["kind"].as_str() == Some(kind) && d["metadata"]["name"].as_str() == Some(name))
+        .unwrap_or_else(|| panic!("no {kind} {name}"))
+}
+
+/// The image tag that `deploy/README.md` builds (`docker build ... -t IMAGE .`).
+fn image_built() -> String {
+    let readme = std::fs::read_to_string(deploy().join("README.md")).unwrap();
+    let line = readme
+        .lines()
+        .find(|l| l.trim_start().starts_with("docker build"))
+        .expect("README.md builds the image");
+    let words: Vec<&str> = line.split_whitespace().collect();
+    let at = words.iter().position(|w| *w == "-t").expect("docker build -t IMAGE");
+    let dockerfile = words[words.iter().position(|w| *w == "-f").unwrap() + 1];
+    assert_eq!(dockerfile, "deploy/Dockerfile");
+    words[at + 1].to_owned()
+}
+
+/// `$(VAR)` in `arg` replaced from `vars`, as Kubernetes expands container arguments.
+fn expand(arg: &str, vars: &HashMap<String, String>) -> String {
+    let mut out = arg.to_owned();
+    for (k, v) in vars {
+        out = out.replace(&format!("$({k})"), v);
+    }
+    assert!(!out.contains("$("), "{arg}: a variable the ConfigMap lacks");
+    out
+}
+
+#[test]
+fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
+    let docs = documents();
+    let image = image_built();
+    let config = named(&docs, "ConfigMap", "rzero-run");
+    let vars: HashMap<String, String> = config["data"]
+        .as_hash()
+        .unwrap()
+        .iter()
+        .map(|(k, v)| (k.as_str().unwrap().to_owned(), v.as_str().unwrap().to_owned()))
+        .collect();
+    let secret = named(&docs, "Secret", "rzero-store");
+    for key in ["AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY"] {
+        assert!(secret["stringData"][key].as_str().is_some(), "the Secret lacks {key}");
+    }
+    let learner = named(&docs, "Deployment", "rzero-learner");
+    assert_eq!(learner["spec"]["replicas"].as_i64(), Some(1), "one learner");
+    assert_eq!(learner["spec"]["strategy"]["type"].as_str(), Some("Recreate"));
+    let actors = named(&docs, "Deployment", "rzero-actors");
+    assert!(actors["spec"]["replicas"].as_i64().is_some_and(|n| n >= 1));
+    for (deployment, role) in [(learner, "learner"), (actors, "actor")] {
+        let containers = deployment["spec"]["template"]["spec"]["containers"]
+            .as_vec()
+            .unwrap();
+        assert_eq!(containers.len(), 1);
+        let c = &containers[0];
+        assert_eq!(c["image"].as_str(), Some(image.as_str()), "{role}");
+        let sources: Vec<&str> = c["envFrom"]
+            .as_vec()
+            .unwrap()
+            .iter()
+            .filter_map(|s| {
+                s["configMapRef"]["name"]
+                    .as_str()
+                    .or(s["secretRef"]["name"].as_str())
+            })
+            .collect();
+        assert_eq!(sources, ["rzero-run", "rzero-store"], "{role}");
+        let args: Vec<String> = c["args"]
+            .as_vec()
+            .unwrap()
+            .iter()
+            .map(|a| expand(a.as_str().unwrap(), &vars))
+            .collect();
+        assert_eq!(args[0], role);
+        // The image's entry point is `selfplay`; `--help` after the arguments parses them all
+        // (an unknown flag or bad value fails first) and starts nothing.
+        let out = Command::new(env!("CARGO_BIN_EXE_selfplay"))
+            .args(&args)
+            .arg("--help")
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{role} {args:?}: {stderr}");
+        assert!(text.contains(&format!("Usage: selfplay {role}")), "{text}");
+    }
+    let listed = std::fs::read_to_string(deploy().join("k8s/kustomization.yaml")).unwrap();
+    for (file, _) in &docs {
+        if file != "kustomization.yaml" {
+            assert!(listed.contains(&format!("- {file}")), "kustomization lacks {file}");
+        }
+    }
+}
+
+#[test]
+fn the_dockerfile_ships_the_workspace_binaries() {
+    let dockerfile = std::fs::read_to_string(deploy().join("Dockerfile")).unwrap();
+    let arena = std::fs::read_to_string(deploy().join("../arena/Cargo.toml")).unwrap();
+    let mut bins = vec!["selfplay".to_owned()];
+    for line in arena.lines() {
+        let Some(name) = line.strip_prefix("name = \"") else {
+            continue;
+        };
+        if name.trim_end_matches('"') != "rzero-arena" {
+            bins.push(name.trim_end_matches('"').to_owned());
+        }
+    }
+    assert_eq!(bins, ["selfplay", "arena", "play"]);
+    for bin in bins {
+        assert!(dockerfile.contains(&format!("/target/release/{bin} ")), "{bin}");
+    }
+    assert!(dockerfile.contains("ENTRYPOINT [\"selfplay\"]"));
+}
