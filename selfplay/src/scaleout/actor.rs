@@ -57,12 +57,16 @@ pub fn run_actor(options: ActorOptions) -> Result<(), Error> {
     if let Some(threads) = options.threads {
         config.selfplay.threads = threads.max(1);
     }
-    let job = Actor {
+    let games = options.games.unwrap_or(config.selfplay.parallel_games).max(1) as u64;
+    let actor = Actor {
         id,
         store,
         options,
+        config: config.clone(),
+        session: now_ms(),
+        games,
     };
-    for_game(&config.clone(), ActorJob { job, config })
+    for_game(&config, actor)
 }
 
 /// The run's configuration, once a learner has created it.
@@ -89,11 +93,11 @@ struct Actor {
     id: String,
     store: Store,
     options: ActorOptions,
-}
-
-struct ActorJob {
-    job: Actor,
     config: Config,
+    /// When it started: its chunks' session, so a restarted actor never reuses a name.
+    session: u64,
+    /// Games per chunk.
+    games: u64,
 }
 
 /// The network an actor plays with.
@@ -105,12 +109,12 @@ struct Playing {
     version: u64,
 }
 
-impl ForGame for ActorJob {
+impl ForGame for Actor {
     fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
-        let ActorJob { job, config } = self;
+        let config = &self.config;
         let net_config = NetConfig::for_game(game, config.network);
         let lr = config.training.learning_rate;
-        let initial = Trainer::new(net_config, train_config(&config, lr), config.run.seed)
+        let initial = Trainer::new(net_config, train_config(config, lr), config.run.seed)
             .map_err(TrainError::from)?
             .network();
         let mut playing = Playing {
@@ -118,29 +122,40 @@ impl ForGame for ActorJob {
             net: initial,
             version: 0,
         };
-        let session = now_ms();
+        let played = self.play(game, &net_config, &mut playing);
+        if self.options.cache.is_none() {
+            let _ = std::fs::remove_dir_all(self.cache()); // a temporary folder of ours
+        }
+        played
+    }
+}
+
+impl Actor {
+    /// Plays chunks until the run is over or `--chunks` are played.
+    fn play<G: Oracle>(
+        &self,
+        game: &G,
+        net_config: &NetConfig,
+        playing: &mut Playing,
+    ) -> Result<(), Error> {
+        let (job, config, games) = (self, &self.config, self.games);
+        let spec = ChunkSpec::of(game);
         let budget = Budget::new(config.run.iterations, config.run.hours);
         let progress = Progress::new(budget, false);
-        let games = job
-            .options
-            .games
-            .unwrap_or(config.selfplay.parallel_games)
-            .max(1) as u64;
-        let spec = ChunkSpec::of(game);
         for seq in 0.. {
             if job.options.chunks.is_some_and(|n| seq >= n) || job.run_is_over(&budget)? {
                 break;
             }
-            job.refresh(game, &net_config, &mut playing)?;
-            let stream = config.run.seed ^ fnv1a64(job.id.as_bytes()) ^ session;
+            job.refresh(game, net_config, playing)?;
+            let stream = config.run.seed ^ fnv1a64(job.id.as_bytes()) ^ job.session;
             let mut rng = seed::rng(stream, seq, Stream::SelfPlay);
             let first = seq << 24;
             let ids = first..first + games;
             let (played, seconds) =
-                play_batch(game, &config, &playing.net, &mut rng, ids, &progress)?;
+                play_batch(game, config, &playing.net, &mut rng, ids, &progress)?;
             let samples: Vec<_> = played.games.into_iter().flat_map(|g| g.samples).collect();
             let bytes = encode_chunk(&spec, playing.version, &samples)?;
-            let name = chunk_name(&job.id, session, seq);
+            let name = chunk_name(&job.id, job.session, seq);
             job.store.put(&format!("{ACTOR_CHUNKS}/{name}"), bytes)?;
             eprintln!(
                 "selfplay: actor {}: {name}: {games} games, {} samples, network {} ({seconds:.1}s)",
@@ -151,9 +166,14 @@ impl ForGame for ActorJob {
         }
         Ok(())
     }
-}
 
-impl Actor {
+    /// Where fetched checkpoints are kept.
+    fn cache(&self) -> PathBuf {
+        self.options.cache.clone().unwrap_or_else(|| {
+            std::env::temp_dir().join(format!("rzero-actor-{}-{}", self.id, std::process::id()))
+        })
+    }
+
     /// Whether the learner has spent the run's budget.
     fn run_is_over(&self, budget: &Budget) -> Result<bool, Error> {
         let Some(bytes) = self.store.get("state.json")? else {
@@ -186,9 +206,7 @@ impl Actor {
         if playing.checkpoint.as_deref() == Some(name.as_str()) || name.contains(['/', '\\']) {
             return Ok(());
         }
-        let cache = self.options.cache.clone().unwrap_or_else(|| {
-            std::env::temp_dir().join(format!("rzero-actor-{}-{}", self.id, std::process::id()))
-        });
+        let cache = self.cache();
         let dir = cache.join(&name);
         let io = |source| Error::Io {
             path: dir.clone(),
