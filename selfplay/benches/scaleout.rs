@@ -91,13 +91,19 @@ fn ingest_seconds_per_sample(dir: &Path, samples: &[Sample]) -> f64 {
     let chunks = 200;
     for seq in 0..chunks {
         store
-            .put(&format!("replay/actors/{}", chunk_name("b", 1, seq)), bytes.clone())
+            .put(
+                &format!("replay/actors/{}", chunk_name("b", 1, seq)),
+                bytes.clone(),
+            )
             .unwrap();
     }
     let started = Instant::now();
     let mut taken = 0;
     for name in store.list("replay/actors").unwrap() {
-        let bytes = store.get(&format!("replay/actors/{name}")).unwrap().unwrap();
+        let bytes = store
+            .get(&format!("replay/actors/{name}"))
+            .unwrap()
+            .unwrap();
         let chunk = rzero_selfplay::replay::decode_chunk(&bytes, &spec, Path::new(&name)).unwrap();
         taken += chunk.samples.len();
     }
@@ -114,8 +120,10 @@ fn main() {
                 .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_owned())
         })
         .unwrap_or_default();
-    println!("tic-tac-toe preset, {ITERATIONS} iterations, no evaluation; {cpu}, {} cores",
-        std::thread::available_parallelism().map_or(0, |n| n.get()));
+    println!(
+        "tic-tac-toe preset, {ITERATIONS} iterations, no evaluation; {cpu}, {} cores",
+        std::thread::available_parallelism().map_or(0, |n| n.get())
+    );
     println!("| setup | games | wall s | games/s | vs single |");
     println!("|---|---|---|---|---|");
     let (games, secs, _) = single_process(dir.path());

@@ -165,7 +165,13 @@ impl ForGame for SingleProcess {
         let session = self.session;
         let checkpoint = session.run.state_checkpoint(&session.state)?;
         let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
-        train_step(game, session, step, &mut training_loop::Alone, self.progress)
+        train_step(
+            game,
+            session,
+            step,
+            &mut training_loop::Alone,
+            self.progress,
+        )
     }
 }
 

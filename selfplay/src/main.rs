@@ -202,7 +202,9 @@ fn command(cli: Cli) -> Result<Command, String> {
             lease_seconds,
         }) => {
             if !(lease_seconds.is_finite() && lease_seconds >= 1.0) {
-                return Err(format!("--lease-seconds {lease_seconds} must be at least 1"));
+                return Err(format!(
+                    "--lease-seconds {lease_seconds} must be at least 1"
+                ));
             }
             Ok(Command::Learner(LearnerOptions {
                 run,

@@ -100,8 +100,8 @@ impl Store {
                     })
                     .build()
                     .map_err(|e| bad(one_line(&e)))?;
-                let prefix = Key::parse(prefix.trim_end_matches('/'))
-                    .map_err(|e| bad(one_line(&e)))?;
+                let prefix =
+                    Key::parse(prefix.trim_end_matches('/')).map_err(|e| bad(one_line(&e)))?;
                 (Arc::new(s3), prefix)
             }
             Some((scheme, _)) => return Err(bad(format!("unknown scheme {scheme}://"))),
@@ -226,8 +226,8 @@ fn local(path: &str) -> Result<Arc<dyn ObjectStore>, String> {
         return Err("empty path".into());
     }
     std::fs::create_dir_all(path).map_err(|e| format!("cannot create the folder: {e}"))?;
-    let fs = object_store::local::LocalFileSystem::new_with_prefix(path)
-        .map_err(|e| one_line(&e))?;
+    let fs =
+        object_store::local::LocalFileSystem::new_with_prefix(path).map_err(|e| one_line(&e))?;
     Ok(Arc::new(fs))
 }
 
@@ -273,7 +273,10 @@ mod tests {
         store.put("a/y.bin", b"two".to_vec()).unwrap();
         assert_eq!(store.get("a/x.bin").unwrap().as_deref(), Some(&b"one"[..]));
         assert_eq!(store.list("a").unwrap(), ["x.bin", "y.bin"]);
-        assert!(dir.path().join("a/y.bin").is_file(), "today's layout on disk");
+        assert!(
+            dir.path().join("a/y.bin").is_file(),
+            "today's layout on disk"
+        );
         store.delete("a/x.bin").unwrap();
         store.delete("a/x.bin").unwrap();
         assert_eq!(store.list("a").unwrap(), ["y.bin"]);
@@ -283,6 +286,9 @@ mod tests {
     #[test]
     fn unknown_schemes_are_refused_naming_the_built_in_ones() {
         let e = Store::open("ftp://host/run").unwrap_err().to_string();
-        assert!(e.contains("unknown scheme ftp://") && e.contains(SCHEMES), "{e}");
+        assert!(
+            e.contains("unknown scheme ftp://") && e.contains(SCHEMES),
+            "{e}"
+        );
     }
 }

@@ -25,7 +25,10 @@ fn documents() -> Vec<(String, Yaml)> {
         let text = std::fs::read_to_string(&path).unwrap();
         let parsed = YamlLoader::load_from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
         for doc in parsed {
-            assert!(doc["kind"].as_str().is_some(), "{name}: a document without a kind");
+            assert!(
+                doc["kind"].as_str().is_some(),
+                "{name}: a document without a kind"
+            );
             docs.push((name.clone(), doc));
         }
     }
@@ -47,7 +50,10 @@ fn image_built() -> String {
         .find(|l| l.trim_start().starts_with("docker build"))
         .expect("README.md builds the image");
     let words: Vec<&str> = line.split_whitespace().collect();
-    let at = words.iter().position(|w| *w == "-t").expect("docker build -t IMAGE");
+    let at = words
+        .iter()
+        .position(|w| *w == "-t")
+        .expect("docker build -t IMAGE");
     let dockerfile = words[words.iter().position(|w| *w == "-f").unwrap() + 1];
     assert_eq!(dockerfile, "deploy/Dockerfile");
     words[at + 1].to_owned()
@@ -72,15 +78,26 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
         .as_hash()
         .unwrap()
         .iter()
-        .map(|(k, v)| (k.as_str().unwrap().to_owned(), v.as_str().unwrap().to_owned()))
+        .map(|(k, v)| {
+            (
+                k.as_str().unwrap().to_owned(),
+                v.as_str().unwrap().to_owned(),
+            )
+        })
         .collect();
     let secret = named(&docs, "Secret", "rzero-store");
     for key in ["AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY"] {
-        assert!(secret["stringData"][key].as_str().is_some(), "the Secret lacks {key}");
+        assert!(
+            secret["stringData"][key].as_str().is_some(),
+            "the Secret lacks {key}"
+        );
     }
     let learner = named(&docs, "Deployment", "rzero-learner");
     assert_eq!(learner["spec"]["replicas"].as_i64(), Some(1), "one learner");
-    assert_eq!(learner["spec"]["strategy"]["type"].as_str(), Some("Recreate"));
+    assert_eq!(
+        learner["spec"]["strategy"]["type"].as_str(),
+        Some("Recreate")
+    );
     let actors = named(&docs, "Deployment", "rzero-actors");
     assert!(actors["spec"]["replicas"].as_i64().is_some_and(|n| n >= 1));
     for (deployment, role) in [(learner, "learner"), (actors, "actor")] {
@@ -123,7 +140,10 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
     let listed = std::fs::read_to_string(deploy().join("k8s/kustomization.yaml")).unwrap();
     for (file, _) in &docs {
         if file != "kustomization.yaml" {
-            assert!(listed.contains(&format!("- {file}")), "kustomization lacks {file}");
+            assert!(
+                listed.contains(&format!("- {file}")),
+                "kustomization lacks {file}"
+            );
         }
     }
 }
@@ -143,7 +163,10 @@ fn the_dockerfile_ships_the_workspace_binaries() {
     }
     assert_eq!(bins, ["selfplay", "arena", "play"]);
     for bin in bins {
-        assert!(dockerfile.contains(&format!("/target/release/{bin} ")), "{bin}");
+        assert!(
+            dockerfile.contains(&format!("/target/release/{bin} ")),
+            "{bin}"
+        );
     }
     assert!(dockerfile.contains("ENTRYPOINT [\"selfplay\"]"));
 }

@@ -21,10 +21,10 @@ use rzero_engine::run::metrics::{self, IterationMetrics};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::evaluate::net_bot;
 use rzero_selfplay::play_games::PlaySettings;
+use rzero_selfplay::replay::{ChunkSpec, encode_chunk};
 use rzero_selfplay::scaleout::chunk_actor;
 use rzero_selfplay::store::Store;
 use rzero_selfplay::{Config, GameKind};
-use rzero_selfplay::replay::{ChunkSpec, encode_chunk};
 use tempfile::TempDir;
 
 mod common;
@@ -95,7 +95,10 @@ impl S3Server {
         self.child = Some(child);
         let started = Instant::now();
         while std::net::TcpStream::connect(("127.0.0.1", self.port)).is_err() {
-            assert!(started.elapsed() < Duration::from_secs(20), "s3s-fs did not start");
+            assert!(
+                started.elapsed() < Duration::from_secs(20),
+                "s3s-fs did not start"
+            );
             std::thread::sleep(Duration::from_millis(50));
         }
     }
@@ -239,11 +242,7 @@ impl Run {
         while self.state().is_none_or(|s| s.iteration < iterations) {
             for child in children.iter_mut() {
                 if let Some(status) = child.try_wait().unwrap() {
-                    assert!(
-                        status.success(),
-                        "a role died: {status}\n{}",
-                        self.logs()
-                    );
+                    assert!(status.success(), "a role died: {status}\n{}", self.logs());
                 }
             }
             let limit = Duration::from_secs(600);
@@ -305,8 +304,9 @@ fn assert_plays_perfectly(run: &Run) {
     assert_eq!(mean_score(&games), 0.5, "the network lost to perfect play");
 }
 
-/// Every iteration has one metrics record fed by actors, and no actor chunk was taken in
-/// twice (the sources lists are disjoint).
+/// Every iteration has a metrics record of one iteration's games fed by actors, none damaged
+/// (actors faster than the learner leave stale chunks, skipped), and no actor chunk was taken
+/// in twice (the sources lists are disjoint).
 fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
     let records = run.metrics();
     let mut last: Vec<&IterationMetrics> = Vec::new();
@@ -315,10 +315,25 @@ fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
         last.push(record.unwrap_or_else(|| panic!("no metrics for iteration {i}")));
     }
     for r in &last {
-        assert!(r.games >= 200, "iteration {}: {} games", r.iteration, r.games);
+        assert!(
+            (200..225).contains(&r.games),
+            "iteration {}: {} games",
+            r.iteration,
+            r.games
+        );
         assert!(r.actors.is_some_and(|a| (1..=actors).contains(&a)), "{r:?}");
-        assert!(r.staleness_mean.is_some() && r.staleness_max <= Some(4), "{r:?}");
-        assert_eq!(r.chunks_skipped, Some(0), "{r:?}");
+        assert!(
+            r.staleness_mean.is_some() && r.staleness_max <= Some(4),
+            "{r:?}"
+        );
+        assert!(r.chunks_skipped.is_some(), "{r:?}");
+    }
+    for log in ["learner", "learner2"] {
+        let text = run.log(log);
+        assert!(
+            !text.contains("bad replay chunk") && !text.contains("is for"),
+            "{text}"
+        );
     }
     let mut seen = std::collections::HashSet::new();
     for i in 0..iterations {
@@ -329,7 +344,10 @@ fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
         }
     }
     let solved = last.iter().filter_map(|r| r.solver_optimal_share).last();
-    assert!(solved.is_some_and(|s| s > 0.9), "raw policy optimal share {solved:?}");
+    assert!(
+        solved.is_some_and(|s| s > 0.9),
+        "raw policy optimal share {solved:?}"
+    );
 }
 
 #[test]
@@ -348,7 +366,10 @@ fn a_learner_and_two_actor_processes_on_s3_reach_perfect_play() {
     let fed_by_both = run.metrics().iter().any(|r| r.actors == Some(2));
     assert!(fed_by_both, "{:?}", run.metrics());
     assert!(run.log("a").contains("the run is over"), "{}", run.log("a"));
-    assert!(!run.dir.join("lease.json").exists(), "the lease is given up");
+    assert!(
+        !run.dir.join("lease.json").exists(),
+        "the lease is given up"
+    );
     assert_plays_perfectly(&run);
 }
 
@@ -380,9 +401,16 @@ fn killed_actors_and_learners_and_a_stopped_store_lose_nothing() {
     finish(&mut learner, &run, "resumed learner");
     finish(&mut a, &run, "actor a");
     finish(&mut b, &run, "restarted actor b");
-    assert!(run.log("learner2").contains("resuming"), "{}", run.log("learner2"));
+    assert!(
+        run.log("learner2").contains("resuming"),
+        "{}",
+        run.log("learner2")
+    );
     let outage = run.log("learner2") + &run.log("a") + &run.log("b2");
-    assert!(outage.contains("retrying"), "the outage was not seen\n{outage}");
+    assert!(
+        outage.contains("retrying"),
+        "the outage was not seen\n{outage}"
+    );
     assert_eq!(run.state().unwrap().iteration, 8);
     assert_nothing_lost_or_doubled(&run, 8, 2);
     assert_plays_perfectly(&run);
@@ -396,7 +424,11 @@ fn a_second_learner_on_a_run_is_refused() {
     let mut first = run.learner("first");
     let started = Instant::now();
     while !run.dir.join("config.toml").exists() {
-        assert!(started.elapsed() < Duration::from_secs(60), "{}", run.logs());
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "{}",
+            run.logs()
+        );
         std::thread::sleep(Duration::from_millis(50));
     }
     let second: Output = run
@@ -447,7 +479,11 @@ fn damaged_and_foreign_chunks_are_skipped_and_counted() {
     let spec = ChunkSpec::of(&c4);
     let bytes = encode_chunk(&spec, 0, &foreign).unwrap();
     std::fs::write(actors.join("c4.0000000000001.000000.bin"), bytes).unwrap();
-    std::fs::write(actors.join("bad.0000000000001.000000.bin"), b"RZREPLAY garbage").unwrap();
+    std::fs::write(
+        actors.join("bad.0000000000001.000000.bin"),
+        b"RZREPLAY garbage",
+    )
+    .unwrap();
     let toml = "[game]\nname = \"tictactoe\"\n[run]\niterations = 1\n\
                 [selfplay]\ngames_per_iteration = 25\n";
     let mut learner = run.learner_of(toml, "learner");

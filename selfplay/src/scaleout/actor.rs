@@ -1,6 +1,6 @@
 //! `selfplay actor --run URL`: plays games for a scaled-out run. Between chunks it reads the
 //! run's state (stopping when the run's budget is spent) and `latest`, and switches to a new
-//! checkpoint when one appears; each chunk is put whole under a name no other actor or session
+//! checkpoint when one appears; it plays at most one iteration's games with each network; each chunk is put whole under a name no other actor or session
 //! uses, so a killed actor loses only the games in flight.
 
 use std::path::PathBuf;
@@ -44,6 +44,9 @@ pub struct ActorOptions {
 /// How often an actor looks for a run that does not exist yet.
 const WAIT_FOR_RUN: Duration = Duration::from_millis(500);
 
+/// How often an actor that has played its share with a network looks for the next one.
+const WAIT_FOR_NETWORK: Duration = Duration::from_millis(100);
+
 /// Runs the actor until the run's budget is spent (or `--chunks` are played).
 pub fn run_actor(options: ActorOptions) -> Result<(), Error> {
     let id = options.id.clone().unwrap_or_else(hostname);
@@ -57,7 +60,10 @@ pub fn run_actor(options: ActorOptions) -> Result<(), Error> {
     if let Some(threads) = options.threads {
         config.selfplay.threads = threads.max(1);
     }
-    let games = options.games.unwrap_or(config.selfplay.parallel_games).max(1) as u64;
+    let games = options
+        .games
+        .unwrap_or(config.selfplay.parallel_games)
+        .max(1) as u64;
     let actor = Actor {
         id,
         store,
@@ -142,11 +148,22 @@ impl Actor {
         let spec = ChunkSpec::of(game);
         let budget = Budget::new(config.run.iterations, config.run.hours);
         let progress = Progress::new(budget, false);
-        for seq in 0.. {
+        // Games played with the current network: an actor plays at most one iteration's worth
+        // with each, then waits for the next (what the learner cannot use soon goes stale).
+        let (mut version, mut with_version) = (playing.version, 0);
+        let mut seq = 0;
+        loop {
             if job.options.chunks.is_some_and(|n| seq >= n) || job.run_is_over(&budget)? {
                 break;
             }
             job.refresh(game, net_config, playing)?;
+            if playing.version != version {
+                (version, with_version) = (playing.version, 0);
+            }
+            if with_version >= config.selfplay.games_per_iteration as u64 {
+                std::thread::sleep(WAIT_FOR_NETWORK);
+                continue;
+            }
             let stream = config.run.seed ^ fnv1a64(job.id.as_bytes()) ^ job.session;
             let mut rng = seed::rng(stream, seq, Stream::SelfPlay);
             let first = seq << 24;
@@ -163,6 +180,8 @@ impl Actor {
                 samples.len(),
                 playing.version
             );
+            with_version += games;
+            seq += 1;
         }
         Ok(())
     }
@@ -179,9 +198,8 @@ impl Actor {
         let Some(bytes) = self.store.get("state.json")? else {
             return Ok(false);
         };
-        let state: RunState = serde_json::from_slice(&bytes).map_err(|e| {
-            Error::Role(format!("{}/state.json: {e}", self.store.url()))
-        })?;
+        let state: RunState = serde_json::from_slice(&bytes)
+            .map_err(|e| Error::Role(format!("{}/state.json: {e}", self.store.url())))?;
         let over = budget.is_spent(&state);
         if over {
             eprintln!(

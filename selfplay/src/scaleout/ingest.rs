@@ -1,10 +1,12 @@
 //! The learner's source of games: the actors' chunks in the store, taken in once each.
 //!
-//! Each iteration takes in every chunk that has arrived, waiting until there are at least
-//! `selfplay.games_per_iteration` new games, and records the chunks it took in `replay/chunk-NNNNNN.sources`, so a resumed
+//! Each iteration takes in as many games as a single-process iteration plays
+//! (`selfplay.games_per_iteration`, in whole chunks), those of the newest networks first,
+//! waiting for them if need be; arrived chunks it does not need wait for the next iteration.
+//! It records the chunks it took in or skipped in `replay/chunk-NNNNNN.sources`, so a resumed
 //! learner takes in neither less nor more. A damaged chunk, one of another game, or one played
 //! by a network more than `max_staleness` iterations old is skipped and counted, never trained
-//! on.
+//! on: actors that outpace the learner show as stale chunks skipped.
 
 use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
@@ -27,8 +29,10 @@ pub struct Ingest {
     store: Arc<Store>,
     /// Chunks taken in (or skipped), by the iteration that took them.
     taken: BTreeMap<u64, Vec<String>>,
-    /// The same, as one set.
+    /// The same, with the chunks read and waiting (`pending`).
     seen: BTreeSet<String>,
+    /// Chunks read but not yet taken in: (name, network version, samples).
+    pending: Vec<(String, u64, Vec<Sample>)>,
     max_staleness: u64,
 }
 
@@ -65,6 +69,7 @@ impl Ingest {
             store,
             taken,
             seen,
+            pending: Vec::new(),
             max_staleness,
         })
     }
@@ -94,8 +99,10 @@ struct Intake {
 }
 
 impl Intake {
-    /// Adds the samples of chunk `index`, played `staleness` iterations ago by `actor`.
-    fn add(&mut self, index: usize, actor: &str, staleness: u64, samples: Vec<Sample>) {
+    /// Adds the samples of chunk `name`, played `staleness` iterations ago by `actor`.
+    fn add(&mut self, name: &str, actor: &str, staleness: u64, samples: Vec<Sample>) {
+        self.names.push(name.to_owned());
+        let index = self.names.len();
         self.actors.insert(actor.to_owned());
         for s in &samples {
             // (first ply, last ply, outcome at the first ply) of each game.
@@ -111,6 +118,14 @@ impl Intake {
         self.staleness
             .extend(std::iter::repeat_n(staleness, samples.len()));
         self.samples.extend(samples);
+    }
+
+    /// Records chunk `name` as skipped, saying `why`.
+    fn skip<G: Game>(&mut self, name: &str, why: &str, ctx: &IterationContext<'_, G>) {
+        self.names.push(name.to_owned());
+        self.skipped += 1;
+        ctx.progress
+            .println(&format!("selfplay: warning: skipping {why}"));
     }
 
     /// Game counts and outcomes (the side to move at a game's first sample is the first
@@ -154,34 +169,37 @@ impl<G: Game> GameSource<G> for Ingest {
         let mut intake = Intake::default();
         let mut pause = Duration::from_millis(50);
         let mut waiting_since = Instant::now();
-        while intake.games.len() < want {
+        loop {
             let fresh: Vec<String> = self
                 .store
                 .list(ACTOR_CHUNKS)?
                 .into_iter()
                 .filter(|n| chunk_actor(n).is_some() && !self.seen.contains(n))
                 .collect();
-            if fresh.is_empty() {
-                if waiting_since.elapsed() > Duration::from_secs(60) {
-                    ctx.progress.println(&format!(
-                        "selfplay: iteration {}: waiting for actors ({} of {want} games)",
-                        ctx.iteration + 1,
-                        intake.games.len()
-                    ));
-                    waiting_since = Instant::now();
-                }
-                std::thread::sleep(pause);
-                pause = (pause * 2).min(MAX_POLL);
-                continue;
-            }
-            pause = Duration::from_millis(50);
-            // All that has arrived: actors faster than training make longer iterations
-            // (at the same ratio of training to new samples), not staler data.
+            let arrived = !fresh.is_empty();
             for name in fresh {
-                self.take(&name, ctx, &mut intake)?;
+                self.read(&name, ctx, &mut intake)?;
             }
+            self.take_newest(ctx, &mut intake, want);
             let samples = intake.samples.len() as u64;
             ctx.progress.games(intake.games.len() as u64, samples);
+            if intake.games.len() >= want {
+                break;
+            }
+            if arrived {
+                pause = Duration::from_millis(50);
+                continue;
+            }
+            if waiting_since.elapsed() > Duration::from_secs(60) {
+                ctx.progress.println(&format!(
+                    "selfplay: iteration {}: waiting for actors ({} of {want} games)",
+                    ctx.iteration + 1,
+                    intake.games.len()
+                ));
+                waiting_since = Instant::now();
+            }
+            std::thread::sleep(pause);
+            pause = (pause * 2).min(MAX_POLL);
         }
         let path = sources_path(ctx.run, ctx.iteration);
         let mut list = intake.names.join("\n");
@@ -190,7 +208,8 @@ impl<G: Game> GameSource<G> for Ingest {
             path: path.clone(),
             source,
         })?;
-        self.taken.insert(ctx.iteration, std::mem::take(&mut intake.names));
+        self.taken
+            .insert(ctx.iteration, std::mem::take(&mut intake.names));
         let (metrics, plies) = intake.metrics(started.elapsed().as_secs_f64());
         Ok(Gathered {
             metrics,
@@ -205,9 +224,9 @@ impl<G: Game> GameSource<G> for Ingest {
 }
 
 impl Ingest {
-    /// Takes in the chunk `name`, or skips and counts it (with a warning) when it cannot be
-    /// trained on.
-    fn take<G: Game>(
+    /// Reads the chunk `name` into the pending ones, or skips and counts it (with a warning)
+    /// when it cannot be trained on.
+    fn read<G: Game>(
         &mut self,
         name: &str,
         ctx: &IterationContext<'_, G>,
@@ -215,36 +234,52 @@ impl Ingest {
     ) -> Result<(), TrainError> {
         let key = format!("{ACTOR_CHUNKS}/{name}");
         self.seen.insert(name.to_owned());
-        intake.names.push(name.to_owned());
         let Some(bytes) = self.store.get(&key)? else {
             return Ok(()); // removed since it was listed
         };
         let shown = Path::new(self.store.url()).join(&key);
-        let skip = |intake: &mut Intake, why: String| {
-            intake.skipped += 1;
-            ctx.progress
-                .println(&format!("selfplay: warning: skipping {why}"));
-        };
         match decode_chunk(&bytes, ctx.window.spec(), &shown) {
-            Err(e) => skip(intake, e.to_string()),
+            Err(e) => intake.skip(name, &e.to_string(), ctx),
             Ok(chunk) => {
-                let staleness = ctx.iteration.saturating_sub(chunk.header.iteration);
-                if staleness > self.max_staleness {
-                    let why = format!(
-                        "{}: played by the network of iteration {}, {staleness} iterations old \
-                         (at most {} are trained on)",
-                        shown.display(),
-                        chunk.header.iteration,
-                        self.max_staleness
-                    );
-                    skip(intake, why);
-                } else {
-                    let actor = chunk_actor(name).expect("listed chunks are actor chunks");
-                    let index = intake.names.len();
-                    intake.add(index, actor, staleness, chunk.samples);
-                }
+                let version = chunk.header.iteration;
+                self.pending.push((name.to_owned(), version, chunk.samples));
             }
         }
         Ok(())
+    }
+
+    /// Takes pending chunks in, newest network first, until `want` games are in; skips those
+    /// too stale to train on.
+    fn take_newest<G: Game>(
+        &mut self,
+        ctx: &IterationContext<'_, G>,
+        intake: &mut Intake,
+        want: usize,
+    ) {
+        // Oldest first, so that the newest are popped first.
+        self.pending
+            .sort_by_key(|(name, version, _)| (*version, name.clone()));
+        let bound = self.max_staleness;
+        let url = self.store.url().to_owned();
+        for (name, version, _) in self.pending.iter() {
+            let staleness = ctx.iteration.saturating_sub(*version);
+            if staleness > bound {
+                let why = format!(
+                    "{url}/{ACTOR_CHUNKS}/{name}: played by the network of iteration {version}, \
+                     {staleness} iterations old (at most {bound} are trained on)"
+                );
+                intake.skip(name, &why, ctx);
+            }
+        }
+        self.pending
+            .retain(|(_, version, _)| ctx.iteration.saturating_sub(*version) <= bound);
+        while intake.games.len() < want {
+            let Some((name, version, samples)) = self.pending.pop() else {
+                break;
+            };
+            let actor = chunk_actor(&name).expect("pending chunks are actor chunks");
+            let staleness = ctx.iteration.saturating_sub(version);
+            intake.add(&name, actor, staleness, samples);
+        }
     }
 }

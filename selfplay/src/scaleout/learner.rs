@@ -140,10 +140,7 @@ impl ForGame for Learner {
         let ingest = Ingest::new(store.clone(), &session.run, next, max_staleness)?;
         let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?
             .with_source(Box::new(ingest));
-        let mut mirror = Mirror {
-            store,
-            lease,
-        };
+        let mut mirror = Mirror { store, lease };
         train_step(game, session, step, &mut mirror, visible)?;
         mirror.lease.release()
     }

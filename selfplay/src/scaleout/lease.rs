@@ -46,12 +46,7 @@ impl Lease {
     /// Takes the lease of the run in `store`, which `renewals` (a second handle on the same
     /// store) keeps renewing; refuses while another learner's lease is live.
     pub fn acquire(store: Arc<Store>, renewals: Store, ttl: Duration) -> Result<Lease, Error> {
-        let holder = format!(
-            "{}-{}-{}",
-            hostname(),
-            std::process::id(),
-            now_ms()
-        );
+        let holder = format!("{}-{}-{}", hostname(), std::process::id(), now_ms());
         let ttl_ms = ttl.as_millis() as u64;
         if let Some(other) = read(&store)?.filter(|l| l.is_live(now_ms())) {
             return Err(held(&store, &other));
@@ -63,7 +58,10 @@ impl Lease {
             Some(other) => return Err(held(&store, &other)),
             None => return Err(Error::Role(format!("{}: the lease vanished", store.url()))),
         }
-        let (stop, lost) = (Arc::new(AtomicBool::new(false)), Arc::new(AtomicBool::new(false)));
+        let (stop, lost) = (
+            Arc::new(AtomicBool::new(false)),
+            Arc::new(AtomicBool::new(false)),
+        );
         let renewer = {
             let (holder, stop, lost) = (holder.clone(), stop.clone(), lost.clone());
             std::thread::spawn(move || renew(&renewals, &holder, ttl_ms, &stop, &lost))

@@ -81,11 +81,8 @@ fn files_in(dir: &Path) -> Result<Vec<PathBuf>, Error> {
 /// `root`: its configuration, state, latest checkpoint, metrics, every iteration's sources and
 /// the newest chunks up to the replay window's size.
 pub fn fetch_run(store: &Store, root: &Path, state_bytes: Vec<u8>) -> Result<(), Error> {
-    let state: RunState =
-        serde_json::from_slice(&state_bytes).map_err(|e| Error::Role(format!(
-            "{}/state.json: {e}",
-            store.url()
-        )))?;
+    let state: RunState = serde_json::from_slice(&state_bytes)
+        .map_err(|e| Error::Role(format!("{}/state.json: {e}", store.url())))?;
     let run_files = ["config.toml", "latest", "metrics.jsonl", "metrics.csv"];
     for name in run_files {
         fetch(store, root, name)?;
@@ -125,7 +122,10 @@ pub fn fetch_run(store: &Store, root: &Path, state_bytes: Vec<u8>) -> Result<(),
 
 /// `chunk-000012.bin` -> 12.
 fn chunk_iteration(name: &str) -> Option<u64> {
-    name.strip_prefix("chunk-")?.strip_suffix(".bin")?.parse().ok()
+    name.strip_prefix("chunk-")?
+        .strip_suffix(".bin")?
+        .parse()
+        .ok()
 }
 
 /// Downloads `key` into `root` (nothing when the store has no such object); returns its path.

@@ -17,14 +17,14 @@
 
 mod actor;
 mod ingest;
-mod lease;
 mod learner;
+mod lease;
 mod mirror;
 
 pub use actor::{ActorOptions, run_actor};
 pub use ingest::Ingest;
-pub use lease::{Lease, LeaseRecord};
 pub use learner::{LearnerOptions, run_learner};
+pub use lease::{Lease, LeaseRecord};
 
 /// Where actors put their chunks.
 pub const ACTOR_CHUNKS: &str = "replay/actors";
@@ -82,7 +82,13 @@ mod tests {
         let name = chunk_name("pod-7_a", 1_700_000_000_000, 12);
         assert_eq!(name, "pod-7_a.1700000000000.000012.bin");
         assert_eq!(chunk_actor(&name), Some("pod-7_a"));
-        for foreign in ["chunk-000001.bin", "a.b.bin", "a.1.x.bin", "x.1.2.bin#3", "a b.1.2.bin"] {
+        for foreign in [
+            "chunk-000001.bin",
+            "a.b.bin",
+            "a.1.x.bin",
+            "x.1.2.bin#3",
+            "a b.1.2.bin",
+        ] {
             assert_eq!(chunk_actor(foreign), None, "{foreign}");
         }
     }
