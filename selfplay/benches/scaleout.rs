@@ -72,7 +72,8 @@ fn scaled_out(dir: &Path, actors: usize) -> (u64, f64, Vec<IterationMetrics>) {
             let mut actor = selfplay();
             let id = format!("bench{i}");
             actor.args(["actor", "--run", url, "--id", &id, "--threads", "1"]);
-            quiet(actor)
+            let log = std::fs::File::create(dir.join(format!("actor-{actors}-{i}.log"))).unwrap();
+            actor.stdout(Stdio::null()).stderr(log).spawn().unwrap()
         })
         .collect();
     assert!(learner.wait().unwrap().success());
@@ -81,6 +82,22 @@ fn scaled_out(dir: &Path, actors: usize) -> (u64, f64, Vec<IterationMetrics>) {
         assert!(child.wait().unwrap().success());
     }
     measured(&run, seconds)
+}
+
+/// Samples per second of playing (waits left out) in an actor's log lines
+/// (`...: 32 games, 240 samples, network 3 (0.212s)`).
+fn actor_samples_per_second(log: &Path) -> f64 {
+    let (mut samples, mut seconds) = (0.0, 0.0);
+    for line in std::fs::read_to_string(log).unwrap().lines() {
+        let Some((_, rest)) = line.split_once(" games, ") else {
+            continue;
+        };
+        let count: f64 = rest.split(' ').next().unwrap().parse().unwrap();
+        let time = rest.rsplit('(').next().unwrap().trim_end_matches("s)");
+        samples += count;
+        seconds += time.parse::<f64>().unwrap();
+    }
+    samples / seconds
 }
 
 /// Seconds per sample to list, fetch and decode actor chunks from a folder store.
@@ -140,10 +157,7 @@ fn main() {
         );
         runs.push((secs, records));
     }
-    // One actor: the learner waits for it, so the run's sample rate is the actor's.
-    let (secs, one) = &runs[0];
-    let samples: u64 = one.iter().map(|r| r.samples).sum();
-    let per_actor = samples as f64 / secs;
+    let per_actor = actor_samples_per_second(&dir.path().join("actor-1-0.log"));
     let (_, two) = &runs[1];
     let samples: u64 = two.iter().map(|r| r.samples).sum();
     let train: f64 = two.iter().filter_map(|r| r.train_seconds).sum();
@@ -159,8 +173,8 @@ fn main() {
         train_per_sample * 1e6
     );
     println!(
-        "learner capacity {learner_rate:.0} samples/s; one actor thread makes {per_actor:.0} \
-         samples/s -> one learner feeds about {:.0} actor threads",
+        "learner capacity {learner_rate:.0} samples/s; one actor thread plays {per_actor:.0} \
+         samples/s -> one learner feeds about {:.1} actor threads",
         learner_rate / per_actor
     );
 }

@@ -143,26 +143,7 @@ enum Sub {
     },
     /// Play games for a run shared with a learner, with its latest checkpoint, until the
     /// run's budget is spent.
-    Actor {
-        /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
-        #[arg(long, value_name = "URL")]
-        run: String,
-        /// The actor's name (letters, digits, '-', '_'; default: the host name).
-        #[arg(long)]
-        id: Option<String>,
-        /// Games per chunk uploaded (default: the run's selfplay.parallel_games).
-        #[arg(long)]
-        games: Option<usize>,
-        /// Stop after this many chunks.
-        #[arg(long)]
-        chunks: Option<u64>,
-        /// Worker threads (default: the run's selfplay.threads).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Where fetched checkpoints are kept (default: under the temporary folder).
-        #[arg(long, value_name = "DIR")]
-        cache: Option<PathBuf>,
-    },
+    Actor(ActorOptions),
 }
 
 fn main() -> ExitCode {
@@ -215,21 +196,7 @@ fn command(cli: Cli) -> Result<Command, String> {
                 lease_ttl: Duration::from_secs_f64(lease_seconds),
             }))
         }
-        Some(Sub::Actor {
-            run,
-            id,
-            games,
-            chunks,
-            threads,
-            cache,
-        }) => Ok(Command::Actor(ActorOptions {
-            run,
-            id,
-            games,
-            chunks,
-            threads,
-            cache,
-        })),
+        Some(Sub::Actor(options)) => Ok(Command::Actor(options)),
         Some(Sub::Td0 {
             out,
             games,

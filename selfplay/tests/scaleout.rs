@@ -343,7 +343,7 @@ fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
             assert!(seen.insert(name.to_owned()), "{name} taken in twice");
         }
     }
-    let solved = last.iter().filter_map(|r| r.solver_optimal_share).last();
+    let solved = last.iter().rev().find_map(|r| r.solver_optimal_share);
     assert!(
         solved.is_some_and(|s| s > 0.9),
         "raw policy optimal share {solved:?}"
@@ -493,7 +493,10 @@ fn damaged_and_foreign_chunks_are_skipped_and_counted() {
     let records = run.metrics();
     let record = records.last().unwrap();
     assert_eq!(record.chunks_skipped, Some(2), "{record:?}");
-    assert!(record.games >= 25 && record.games % 25 == 0, "{record:?}");
+    assert!(
+        record.games >= 25 && record.games.is_multiple_of(25),
+        "{record:?}"
+    );
     assert_eq!(record.actors, Some(1), "{record:?}");
     let log = run.log("learner");
     assert!(log.contains("replay chunk is for connect4"), "{log}");

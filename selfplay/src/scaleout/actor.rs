@@ -24,20 +24,26 @@ use crate::seed::{self, Stream};
 use crate::step::TrainError;
 use crate::store::Store;
 
-/// What `selfplay actor` was asked to do.
-#[derive(Clone, PartialEq, Debug)]
+/// What `selfplay actor` was asked to do (its flags).
+#[derive(Clone, PartialEq, Debug, clap::Args)]
 pub struct ActorOptions {
-    /// The run's URL.
+    /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
+    #[arg(long, value_name = "URL")]
     pub run: String,
-    /// The actor's name in chunk names and metrics (default: the host name).
+    /// The actor's name (letters, digits, '-', '_'; default: the host name).
+    #[arg(long)]
     pub id: Option<String>,
-    /// Games per chunk (default: `selfplay.parallel_games`).
+    /// Games per chunk uploaded (default: the run's selfplay.parallel_games).
+    #[arg(long)]
     pub games: Option<usize>,
     /// Stop after this many chunks (default: when the run's budget is spent).
+    #[arg(long)]
     pub chunks: Option<u64>,
-    /// Worker threads (default: the run's `selfplay.threads`).
+    /// Worker threads (default: the run's selfplay.threads).
+    #[arg(long)]
     pub threads: Option<usize>,
-    /// Where fetched checkpoints are kept (default: under the system's temporary folder).
+    /// Where fetched checkpoints are kept (default: under the temporary folder).
+    #[arg(long, value_name = "DIR")]
     pub cache: Option<PathBuf>,
 }
 
@@ -175,7 +181,7 @@ impl Actor {
             let name = chunk_name(&job.id, job.session, seq);
             job.store.put(&format!("{ACTOR_CHUNKS}/{name}"), bytes)?;
             eprintln!(
-                "selfplay: actor {}: {name}: {games} games, {} samples, network {} ({seconds:.1}s)",
+                "selfplay: actor {}: {name}: {games} games, {} samples, network {} ({seconds:.3}s)",
                 job.id,
                 samples.len(),
                 playing.version
