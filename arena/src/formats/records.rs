@@ -6,10 +6,9 @@
 //! line that still parses is kept and terminated instead).
 
 use std::collections::{BTreeSet, HashMap, HashSet};
-use std::fs::{File, OpenOptions};
-use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
+use rzero_engine::atomic;
 use serde::{Deserialize, Serialize};
 
 use crate::statistics::elo::PairResult;
@@ -191,55 +190,13 @@ pub fn append(path: &Path, record: &GameRecord) -> Result<(), RecordError> {
     let mut line = serde_json::to_vec(record).expect("a checked GameRecord serializes");
     line.push(b'\n');
     let created = !path.exists();
-    write_line(path, &line).map_err(io_error(path))?;
+    let parses = |bytes: &[u8]| serde_json::from_slice::<GameRecord>(bytes).is_ok();
+    atomic::append_line(path, &line, parses).map_err(io_error(path))?;
     if created {
-        sync_parent(path);
+        // Best effort: not every platform opens directories.
+        let _ = atomic::sync_parent(path);
     }
     Ok(())
-}
-
-fn write_line(path: &Path, line: &[u8]) -> std::io::Result<()> {
-    let mut file = OpenOptions::new()
-        .read(true)
-        .append(true)
-        .create(true)
-        .open(path)?;
-    repair_tail(&mut file)?;
-    file.write_all(line)?;
-    file.flush()?;
-    file.sync_all()
-}
-
-/// Makes a non-empty file end in a newline. Every append writes a whole terminated line, so an
-/// unterminated last line is an interrupted append: it is cut off, unless it parses (edited by
-/// hand), in which case it is terminated.
-fn repair_tail(file: &mut File) -> std::io::Result<()> {
-    if file.seek(SeekFrom::End(0))? == 0 {
-        return Ok(());
-    }
-    file.seek(SeekFrom::End(-1))?;
-    let mut last = [0u8];
-    file.read_exact(&mut last)?;
-    if last[0] == b'\n' {
-        return Ok(());
-    }
-    let mut bytes = Vec::new();
-    file.seek(SeekFrom::Start(0))?;
-    file.read_to_end(&mut bytes)?;
-    let start = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1);
-    if serde_json::from_slice::<GameRecord>(&bytes[start..]).is_ok() {
-        file.write_all(b"\n")
-    } else {
-        file.set_len(start as u64)
-    }
-}
-
-/// Syncs the directory entry of a new file; best effort, as not every platform opens directories.
-fn sync_parent(path: &Path) {
-    let parent = path.parent().filter(|p| !p.as_os_str().is_empty());
-    if let Ok(dir) = File::open(parent.unwrap_or(Path::new("."))) {
-        let _ = dir.sync_all();
-    }
 }
 
 /// Reads every record of one results file.
