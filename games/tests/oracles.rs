@@ -36,7 +36,7 @@ fn connect4_moves_keep_pons_scores() {
     for (problem, truth) in set.problems.iter().zip(&pons) {
         assert!(!problem.optimal.is_empty(), "{}", truth.moves);
         for &action in &problem.optimal {
-            let mut child = problem.position.clone();
+            let mut child = problem.position;
             child.play(action);
             // After an outcome-keeping move the opponent faces the opposite class.
             let child_class = match child.status().value_for(child.to_move()) {

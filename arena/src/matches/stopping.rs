@@ -104,19 +104,17 @@ impl SprtState {
 
     /// Counts one finished game (`player_a` is the tested player).
     pub fn add(&mut self, record: &GameRecord) -> Result<(), SprtError> {
-        let fed = if self.per_game {
-            self.test.add_game(record.score_a)
-        } else {
-            let key = pair_of(record.game_index, self.pairings);
-            match self.halves.remove(&key) {
-                Some(first) => self.test.add_pair(first + record.score_a),
-                None => {
-                    self.halves.insert(key, record.score_a);
-                    Ok(())
-                }
+        if self.per_game {
+            return self.test.add_game(record.score_a);
+        }
+        let key = pair_of(record.game_index, self.pairings);
+        match self.halves.remove(&key) {
+            Some(first) => self.test.add_pair(first + record.score_a),
+            None => {
+                self.halves.insert(key, record.score_a);
+                Ok(())
             }
-        };
-        fed
+        }
     }
 
     /// Whether H0 or H1 was accepted.
