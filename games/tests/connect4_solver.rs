@@ -9,7 +9,7 @@ use rand::rngs::SmallRng;
 use rand::seq::SliceRandom;
 use rand::seq::index::sample;
 use rzero_engine::Game;
-use rzero_games::connect4::{Connect4, Outcome, Solver, book};
+use rzero_games::connect4::{Connect4, Outcome, Solver, book, book_build};
 
 /// Solves every case and reports every mismatch at once.
 fn check_scores(set: &str, cases: &[PonsCase]) {
@@ -278,7 +278,7 @@ fn opening_book_matches_pons_scores() {
 #[test]
 #[ignore]
 fn opening_book_regenerates() {
-    let text = book::generate(|n, moves| {
+    let text = book_build::generate(|n, moves| {
         if n % 25 == 0 {
             eprintln!("{n} positions solved (last {moves})");
         }

@@ -6,10 +6,12 @@
 
 mod board;
 pub mod book;
+pub mod book_build;
 mod display;
 mod move_order;
 mod notation;
 mod oracle;
+mod outcome;
 pub mod pons;
 mod solver;
 mod table;
@@ -20,7 +22,8 @@ use rzero_engine::{Action, Game, NotationError, Player, Shape, Status, Symmetry}
 use serde::{Deserialize, Serialize};
 
 use board::{Bitboard, CELLS, HEIGHT, TOP_ROW, WIDTH, bit_index, column_of, has_four};
-pub use solver::{Outcome, Solver};
+pub use outcome::Outcome;
+pub use solver::Solver;
 
 /// Connect-four has a single variant: the configuration is empty.
 #[derive(Clone, Copy, PartialEq, Eq, Debug, Default, Serialize, Deserialize)]

@@ -10,7 +10,6 @@
 //! view, positive when it wins, `22 - ` the winner's stone count at the end (so a quicker win
 //! scores higher), 0 for a draw, negative when it loses.
 
-use std::cmp::Ordering;
 use std::fmt;
 
 use rzero_engine::{Action, Game, Status};
@@ -19,6 +18,7 @@ use super::Connect4;
 use super::board::{Bitboard, CELLS, WIDTH, column_mask, column_of, symmetric_key};
 use super::book::{BOOK_PLY, book_move};
 use super::move_order::{CENTRE_FIRST, MoveSorter};
+use super::outcome::Outcome;
 use super::table::{Bound, Table};
 
 /// `log2` of the default table size: 2^24 slots of 8 bytes (128 MiB).
@@ -28,28 +28,6 @@ const DEFAULT_TABLE_LOG2: u32 = 24;
 const ETC_MAX_MOVES: i32 = 26;
 /// No score is larger in magnitude (a player has 21 stones).
 const SCORE_BOUND: i32 = (CELLS as i32) / 2;
-
-/// The class of a score: what perfect play leads to, ignoring how fast.
-#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
-pub enum Outcome {
-    /// The side to move loses.
-    Loss,
-    /// Draw.
-    Draw,
-    /// The side to move wins.
-    Win,
-}
-
-impl Outcome {
-    /// The class of a Pons score: its sign.
-    pub fn of_score(score: i32) -> Outcome {
-        match score.cmp(&0) {
-            Ordering::Less => Outcome::Loss,
-            Ordering::Equal => Outcome::Draw,
-            Ordering::Greater => Outcome::Win,
-        }
-    }
-}
 
 /// Score of the side to move when it wins with its next stone, `moves` plies having been played.
 fn win_now_score(moves: u32) -> i32 {
