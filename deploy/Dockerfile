@@ -10,9 +10,9 @@ FROM debian:bookworm-slim
 RUN apt-get update \
  && apt-get install -y --no-install-recommends ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --uid 10001 --create-home rzero
+ && useradd --uid 10001 --home-dir /srv/rzero --create-home rzero
 COPY --from=build /src/target/release/selfplay /src/target/release/arena /src/target/release/play /usr/local/bin/
 USER 10001
-WORKDIR /home/rzero
+WORKDIR /srv/rzero
 ENTRYPOINT ["selfplay"]
 CMD ["--help"]

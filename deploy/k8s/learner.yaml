@@ -19,7 +19,7 @@ spec:
       containers:
         - name: learner
           image: rzero:0.1.0
-          args: ["learner", "--run", "$(RZERO_RUN)", "--game", "$(RZERO_GAME)", "--work", "/work/run"]
+          args: ["learner", "--run", "$(RZERO_RUN)", "--game", "$(RZERO_GAME)", "--work", "/scratch/run"]
           envFrom:
             - configMapRef:
                 name: rzero-run
@@ -31,7 +31,7 @@ spec:
               memory: 2Gi
           volumeMounts:
             - name: work
-              mountPath: /work
+              mountPath: /scratch
       volumes:
         # The learner's working copy; the run itself is in the store.
         - name: work
