@@ -97,7 +97,8 @@ pub struct NotationError(pub String);
 /// calls them millions of times a second. `clone_from` should reuse buffers for the same reason.
 pub trait Game: Clone + Send + Sync + fmt::Display + fmt::Debug + 'static {
     /// Everything that defines a variant of the game (board size, komi, ...). Stored with
-    /// checkpoints, so a model made for one configuration is refused by another.
+    /// checkpoints, so a model made for one configuration is refused by another (see
+    /// [`Game::network_key`]).
     type Config: Clone
         + fmt::Debug
         + PartialEq
@@ -156,6 +157,21 @@ pub trait Game: Clone + Send + Sync + fmt::Display + fmt::Debug + 'static {
     /// Writes the network input, from the point of view of the side to move, into
     /// `out[..self.shape().len()]`, laid out as (planes, height, width).
     fn encode(&self, out: &mut [f32]);
+
+    /// The part of a configuration a network depends on: a checkpoint is refused by a
+    /// configuration whose key differs from its own. The whole configuration by default; a game
+    /// whose network reads a setting as an input (Go's komi) leaves that setting out.
+    fn network_key(config: &Self::Config) -> Self::Config {
+        config.clone()
+    }
+
+    /// The start of one self-play game from this position: the position itself unless the
+    /// configuration asks self-play to vary something (Go's komi). Draws from `rng` only then,
+    /// so runs that vary nothing keep the random stream they had.
+    fn selfplay_start<R: Rng + ?Sized>(&self, rng: &mut R) -> Self {
+        let _ = rng;
+        self.clone()
+    }
 
     /// The board symmetries the game really has; the first is the identity. Each maps encoded
     /// planes and action vectors consistently. Compute once and keep: this allocates.

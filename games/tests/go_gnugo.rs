@@ -1,14 +1,16 @@
 //! Diff-tests the Go rules against games recorded through GNU Go 3.8 (see
 //! data/go/README.md; the records are kept whole, gzip-compressed): the legal set before every move, the board and the capture counts
-//! after it, the end of the game and the Tromp-Taylor area score.
+//! after it, the end of the game and the Tromp-Taylor area score. The liberty input planes are
+//! checked against a live GNU Go's `countlib` along the same games.
 
 use std::fs::File;
-use std::io::Read;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 
 use flate2::read::GzDecoder;
 
 use rzero_engine::{Game, Player, Status};
-use rzero_games::go::{Go, GoConfig};
+use rzero_games::go::{Go, GoConfig, GoInputs};
 use serde::Deserialize;
 
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../data/go");
@@ -42,23 +44,31 @@ struct Area {
     score_black_minus_white: f32,
 }
 
-/// Replays every game of `file`, failing with the file, game, ply and what differed.
-fn replay_file(file: &str, superko: bool) {
+/// The records of `file`, failing with the file and line of a bad one.
+fn records(file: &str) -> Vec<Record> {
     let path = format!("{DATA}/{file}.gz");
     let mut text = String::new();
     File::open(&path)
         .and_then(|f| GzDecoder::new(f).read_to_string(&mut text))
         .unwrap_or_else(|e| panic!("cannot read {path}: {e}"));
-    let mut games = 0;
-    for (line, json) in text.lines().enumerate() {
-        let record: Record = serde_json::from_str(json)
-            .unwrap_or_else(|e| panic!("{file} line {}: bad record: {e}", line + 1));
-        if let Err(msg) = replay_game(&record, superko) {
+    text.lines()
+        .enumerate()
+        .map(|(line, json)| {
+            serde_json::from_str(json)
+                .unwrap_or_else(|e| panic!("{file} line {}: bad record: {e}", line + 1))
+        })
+        .collect()
+}
+
+/// Replays every game of `file`, failing with the file, game, ply and what differed.
+fn replay_file(file: &str, superko: bool) {
+    let records = records(file);
+    for record in &records {
+        if let Err(msg) = replay_game(record, superko) {
             panic!("{file}, game {}: {msg}", record.game);
         }
-        games += 1;
     }
-    assert_eq!(games, 200, "{file}: expected 200 games");
+    assert_eq!(records.len(), 200, "{file}: expected 200 games");
 }
 
 fn replay_game(record: &Record, superko: bool) -> Result<(), String> {
@@ -174,4 +184,120 @@ fn gnugo_7x7_positional_superko() {
 #[test]
 fn gnugo_5x5_simple_ko() {
     replay_file("go5x5_simple_ko.jsonl", false);
+}
+
+/// GNU Go over GTP, for questions the records do not answer.
+struct GnuGo {
+    child: Child,
+    input: ChildStdin,
+    output: BufReader<ChildStdout>,
+}
+
+impl GnuGo {
+    fn start() -> GnuGo {
+        let program = ["/usr/games/gnugo", "gnugo"]
+            .into_iter()
+            .find(|p| Command::new(p).arg("--version").output().is_ok())
+            .expect("GNU Go is needed (apt-get install gnugo; .ci/run installs it)");
+        let mut child = Command::new(program)
+            .args(["--mode", "gtp"])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .spawn()
+            .expect("GNU Go starts");
+        let input = child.stdin.take().expect("piped");
+        let output = BufReader::new(child.stdout.take().expect("piped"));
+        GnuGo {
+            child,
+            input,
+            output,
+        }
+    }
+
+    /// The answer to `command`, without its `= ` and blank line; panics on a GTP failure.
+    fn ask(&mut self, command: &str) -> String {
+        writeln!(self.input, "{command}").expect("GNU Go reads");
+        let mut answer = String::new();
+        loop {
+            let mut line = String::new();
+            self.output.read_line(&mut line).expect("GNU Go answers");
+            if line.trim().is_empty() && !answer.is_empty() {
+                break;
+            }
+            answer.push_str(&line);
+        }
+        let answer = answer.trim();
+        match answer.strip_prefix('=') {
+            Some(rest) => rest.trim().to_string(),
+            None => panic!("GNU Go refused {command}: {answer}"),
+        }
+    }
+}
+
+impl Drop for GnuGo {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// Planes before the liberty planes in the default encoding: 8 positions x 2 sides + colour.
+const LIBERTY_PLANES_AT: usize = 17;
+
+/// After every move of the first games of the 5x5 records, each stone's liberty plane (mover's
+/// or opponent's, 1, 2 or 3+) is the one GNU Go's `countlib` names.
+#[test]
+fn liberty_planes_match_gnugo_countlib() {
+    let mut gnugo = GnuGo::start();
+    let mut stones = 0;
+    for record in records("go5x5_positional_superko.jsonl").iter().take(20) {
+        let config = GoConfig {
+            size: record.size,
+            komi: record.komi,
+            inputs: GoInputs {
+                liberties: true,
+                ..GoInputs::default()
+            },
+            ..GoConfig::default()
+        };
+        let mut go = Go::new(config);
+        gnugo.ask(&format!("boardsize {}", record.size));
+        gnugo.ask("clear_board");
+        let mut planes = vec![0.0; go.shape().len()];
+        for m in &record.moves {
+            let colour = if go.to_move() == Player::First {
+                "b"
+            } else {
+                "w"
+            };
+            gnugo.ask(&format!("play {colour} {}", m.vertex));
+            go.play(m.index);
+            go.encode(&mut planes);
+            let cells = record.size * record.size;
+            for a in 0..cells {
+                let Some(owner) = go.stone_at(a) else {
+                    continue;
+                };
+                let libs: usize = gnugo
+                    .ask(&format!("countlib {}", go.action_name(a)))
+                    .parse()
+                    .expect("countlib answers a number");
+                let side = usize::from(owner != go.to_move());
+                let plane = LIBERTY_PLANES_AT + 3 * side + libs.min(3) - 1;
+                let set: Vec<usize> = (LIBERTY_PLANES_AT..LIBERTY_PLANES_AT + 6)
+                    .filter(|p| planes[p * cells + a] == 1.0)
+                    .collect();
+                assert_eq!(
+                    set,
+                    [plane],
+                    "game {} ply {}: {} has {libs} liberties",
+                    record.game,
+                    m.ply,
+                    go.action_name(a)
+                );
+                stones += 1;
+            }
+        }
+    }
+    assert!(stones > 1000, "only {stones} stones checked");
 }

@@ -7,7 +7,7 @@ use proptest::test_runner::{Config, RngSeed};
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 use rzero_engine::{Action, Game, Symmetry};
-use rzero_games::go::{Go, GoConfig};
+use rzero_games::go::{Go, GoConfig, GoInputs};
 
 /// A random game of up to `plies` plies on `size` x `size`; returns its moves.
 fn random_moves(size: usize, seed: u64, plies: usize) -> Vec<Action> {
@@ -25,8 +25,16 @@ fn random_moves(size: usize, seed: u64, plies: usize) -> Vec<Action> {
     moves
 }
 
+/// The game after `moves`, encoded with every extra input (they must commute too).
 fn replay(size: usize, moves: impl IntoIterator<Item = Action>) -> Go {
-    let mut go = Go::new(GoConfig::with_size(size));
+    let mut go = Go::new(GoConfig {
+        inputs: GoInputs {
+            komi: true,
+            liberties: true,
+            komi_spread: 0.0,
+        },
+        ..GoConfig::with_size(size)
+    });
     for a in moves {
         assert!(go.is_legal(a), "mapped move {a} is illegal in\n{go}");
         go.play(a);

@@ -143,6 +143,7 @@ fn game_start<G: Game>(
     if let Some(start) = forks.start(rng) {
         return start;
     }
+    let game = &game.selfplay_start(rng);
     if settings.random_opening_plies == 0 {
         return game.clone(); // leaves the random stream as it was without openings
     }

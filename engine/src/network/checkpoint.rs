@@ -210,8 +210,14 @@ pub fn check_meta<G: Game>(
             G::NAME
         )));
     }
-    let config = serde_json::to_value(game.config()).unwrap_or(serde_json::Value::Null);
-    if meta.game_config != config {
+    let stored: G::Config = serde_json::from_value(meta.game_config.clone()).map_err(|e| {
+        NetError(format!(
+            "checkpoint's {} config {} is unreadable: {e}",
+            meta.game, meta.game_config
+        ))
+    })?;
+    if G::network_key(&stored) != G::network_key(game.config()) {
+        let config = serde_json::to_value(game.config()).unwrap_or(serde_json::Value::Null);
         return Err(NetError(format!(
             "checkpoint is for {} with config {}, not {}",
             meta.game, meta.game_config, config

@@ -151,6 +151,38 @@ impl Board {
         [p - self.w, p - 1, p + 1, p + self.w]
     }
 
+    /// The distinct liberties of the chain through the stone at `p`, counted up to `cap <= 4`.
+    pub(crate) fn liberties(&self, p: usize, cap: usize) -> usize {
+        let mut found = [0; 4];
+        let mut count = 0;
+        let mut s = p;
+        loop {
+            for q in self.neighbours(s) {
+                if self.colour[q] == EMPTY && !found[..count].contains(&q) {
+                    found[count] = q;
+                    count += 1;
+                    if count == cap {
+                        return cap;
+                    }
+                }
+            }
+            s = self.next[s] as usize;
+            if s == p {
+                return count;
+            }
+        }
+    }
+
+    /// The number of padded points: one more than the largest point.
+    pub(crate) fn padded_len(&self) -> usize {
+        self.colour.len()
+    }
+
+    /// The root of the chain through the stone at `p`: the same for every stone of a chain.
+    pub(crate) fn chain_root(&self, p: usize) -> usize {
+        self.chain[p] as usize
+    }
+
     /// Whether `colour` may play at the empty point `p` without suicide, and what it captures.
     #[inline]
     pub(crate) fn probe(&self, p: usize, colour: u8) -> Probe {

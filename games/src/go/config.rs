@@ -26,6 +26,52 @@ pub struct GoConfig {
     pub max_plies: Option<usize>,
     /// Positions (current one included) in the network encoding, `1..=64`. Default 8.
     pub history: usize,
+    /// The network's extra inputs beyond the stones; none by default.
+    #[serde(skip_serializing_if = "GoInputs::is_plain")]
+    pub inputs: GoInputs,
+}
+
+/// KataGo's extra network inputs, each a switch so its effect can be measured. Off by default,
+/// and then left out of the serialized form, so configurations (and checkpoints) written before
+/// these existed read and hash as they did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GoInputs {
+    /// A plane holding the komi the side to move receives (negative for Black), divided by the
+    /// board side. The network then plays every komi of its board size, and checkpoints are not
+    /// tied to one komi.
+    pub komi: bool,
+    /// Six planes: the mover's stones in chains of 1, 2 and 3 or more liberties, then the
+    /// opponent's.
+    pub liberties: bool,
+    /// Self-play draws each game's komi from `komi ± komi_spread`, in steps of 0.5, so the
+    /// value is learnt at every komi near the fair one. Needs `komi`. Default 0.
+    pub komi_spread: f32,
+}
+
+impl GoInputs {
+    /// Whether no extra input is on (the AlphaGo Zero encoding).
+    pub fn is_plain(&self) -> bool {
+        *self == GoInputs::default()
+    }
+
+    /// Why these inputs are unusable, if they are: one line.
+    pub fn check(&self) -> Result<(), String> {
+        if !(self.komi_spread.is_finite() && self.komi_spread >= 0.0) {
+            return Err(format!(
+                "inputs.komi_spread {} is not a number >= 0",
+                self.komi_spread
+            ));
+        }
+        if self.komi_spread > 0.0 && !self.komi {
+            return Err(
+                "inputs.komi_spread needs inputs.komi: a network that cannot see komi \
+                        cannot learn several"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for GoConfig {
@@ -36,6 +82,7 @@ impl Default for GoConfig {
             superko: true,
             max_plies: None,
             history: 8,
+            inputs: GoInputs::default(),
         }
     }
 }
@@ -82,7 +129,7 @@ impl GoConfig {
                 self.history
             ));
         }
-        Ok(())
+        self.inputs.check().map_err(GoConfigError)
     }
 
     /// The ply cap in force: `max_plies`, or `3 * size * size` when it is `None`.

@@ -29,7 +29,7 @@ impl Game for Go {
 
     fn shape(&self) -> Shape {
         Shape {
-            planes: 2 * self.config.history + 1,
+            planes: encode::planes(&self.config),
             height: self.size(),
             width: self.size(),
         }
@@ -106,7 +106,27 @@ impl Game for Go {
 
     fn encode(&self, out: &mut [f32]) {
         let mover = self.to_move.index();
-        encode::encode(&self.board, &self.past, self.config.history, mover, out);
+        encode::encode(&self.board, &self.past, &self.config, mover, out);
+    }
+
+    /// Komi is left out when the network sees it, and the self-play spread always is.
+    fn network_key(config: &GoConfig) -> GoConfig {
+        let mut key = *config;
+        key.inputs.komi_spread = 0.0;
+        if key.inputs.komi {
+            key.komi = 0.0;
+        }
+        key
+    }
+
+    /// Komi drawn uniformly from `komi ± inputs.komi_spread` in steps of 0.5.
+    fn selfplay_start<R: Rng + ?Sized>(&self, rng: &mut R) -> Self {
+        let steps = (2.0 * self.config.inputs.komi_spread) as i32;
+        let mut start = self.clone();
+        if steps > 0 {
+            start.config.komi += 0.5 * rng.random_range(-steps..=steps) as f32;
+        }
+        start
     }
 
     fn symmetries(&self) -> Vec<Symmetry> {

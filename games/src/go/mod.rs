@@ -25,7 +25,7 @@ use rzero_engine::oracle::Oracle;
 use rzero_engine::{Action, Game, Player, Status};
 
 use board::{BLACK, Board, EMPTY, NONE, WHITE};
-pub use config::{GoConfig, GoConfigError, MAX_HISTORY, MAX_SIZE, MIN_SIZE};
+pub use config::{GoConfig, GoConfigError, GoInputs, MAX_HISTORY, MAX_SIZE, MIN_SIZE};
 use history::{PastBoards, Positions};
 
 /// A Go position together with everything the rules need from its past.

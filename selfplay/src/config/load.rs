@@ -24,7 +24,7 @@ pub fn resolve(file: Option<&Path>, overrides: &Overrides) -> Result<Config, Con
     let mut config = match user {
         Some((path, mut table)) => {
             if file_game.is_some_and(|g| g != game) {
-                // The flag switched games: the file's board size and komi were for the other one.
+                // The flag switched games: the file's board size, komi and inputs were for the other one.
                 drop_game_variant(&mut table);
             }
             let size = overrides.size.or_else(|| size_in_file(&table));
@@ -125,6 +125,7 @@ fn drop_game_variant(table: &mut Table) {
     if let Some(Value::Table(game)) = table.get_mut("game") {
         game.remove("size");
         game.remove("komi");
+        game.remove("inputs");
         game.remove("name");
     }
 }

@@ -132,6 +132,7 @@ impl Config {
         rzero_games::go::GoConfig {
             size: self.game.size,
             komi: self.game.komi as f32,
+            inputs: self.game.inputs,
             ..rzero_games::go::GoConfig::default()
         }
     }

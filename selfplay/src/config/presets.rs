@@ -34,6 +34,7 @@ fn base(name: GameKind, size: usize) -> Config {
             name,
             size,
             komi: 0.0,
+            inputs: Default::default(),
         },
         run: RunSection {
             iterations: 100,

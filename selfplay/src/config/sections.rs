@@ -4,6 +4,7 @@
 //! Floats are `f64` so the written TOML shows the values as typed (`0.3`, not `0.30000001`).
 
 use rzero_games::GameKind;
+use rzero_games::go::GoInputs;
 use serde::{Deserialize, Serialize};
 
 /// `[game]`: which game and variant.
@@ -17,6 +18,10 @@ pub struct GameSection {
     pub size: usize,
     /// Points given to White (Go only; must stay 0 for the other games).
     pub komi: f64,
+    /// `[game.inputs]`: Go's extra network inputs and self-play's komi spread (Go only; see
+    /// `rzero_games::go::GoInputs` for each key). Absent means none.
+    #[serde(default, skip_serializing_if = "GoInputs::is_plain")]
+    pub inputs: GoInputs,
 }
 
 /// `[run]`: how long the run goes and its randomness.

@@ -3,7 +3,7 @@
 use rzero_engine::network::NetSize;
 use std::fmt;
 
-use rzero_games::go::{MAX_SIZE, MIN_SIZE};
+use rzero_games::go::{GoInputs, MAX_SIZE, MIN_SIZE};
 
 use super::sections::*;
 use super::{Config, GameKind};
@@ -83,7 +83,8 @@ fn game(g: &GameSection) -> Result<(), Invalid> {
                 g.size,
                 &range,
             )?;
-            return rule(g.komi.is_finite(), "game.komi", g.komi, "must be a number");
+            rule(g.komi.is_finite(), "game.komi", g.komi, "must be a number")?;
+            return go_inputs(&g.inputs);
         }
     }
     rule(
@@ -91,7 +92,21 @@ fn game(g: &GameSection) -> Result<(), Invalid> {
         "game.komi",
         g.komi,
         "komi applies to go only",
+    )?;
+    rule(
+        g.inputs.is_plain(),
+        "game.inputs",
+        format!("{:?}", g.inputs),
+        "inputs apply to go only",
     )
+}
+
+fn go_inputs(inputs: &GoInputs) -> Result<(), Invalid> {
+    inputs.check().map_err(|why| Invalid {
+        key: "game.inputs",
+        value: format!("{inputs:?}"),
+        rule: why,
+    })
 }
 
 fn run(r: &RunSection) -> Result<(), Invalid> {

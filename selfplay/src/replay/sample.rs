@@ -2,13 +2,48 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Encoded input planes: bit-packed when every value is 0 or 1 (all of rzero's games), else raw.
+/// Encoded input planes: bit-packed where every value is 0 or 1 (all of rzero's planes but Go's
+/// komi plane, which is constant and last), else raw. New variants go last: chunks written
+/// before them still read.
 #[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
 enum Planes {
     /// `len` values of 0.0/1.0, eight per byte, least significant bit first.
     Bits { len: u32, bits: Vec<u8> },
     /// Any other values.
     Floats(Vec<f32>),
+    /// `len` bit-packed values as in `Bits`, then `tail` copies of `value`.
+    BitsThenConstant {
+        len: u32,
+        bits: Vec<u8>,
+        tail: u32,
+        value: f32,
+    },
+}
+
+impl Planes {
+    /// The most compact exact form of `values`.
+    fn compact(values: &[f32]) -> Planes {
+        let binary = |v: &[f32]| v.iter().all(|&x| x == 0.0 || x == 1.0);
+        let packed = |v: &[f32]| pack(v.iter().map(|&x| x == 1.0));
+        if binary(values) {
+            return Planes::Bits {
+                len: values.len() as u32,
+                bits: packed(values),
+            };
+        }
+        let value = values[values.len() - 1];
+        let tail = values.iter().rev().take_while(|&&x| x == value).count();
+        let head = &values[..values.len() - tail];
+        if binary(head) {
+            return Planes::BitsThenConstant {
+                len: head.len() as u32,
+                bits: packed(head),
+                tail: tail as u32,
+                value,
+            };
+        }
+        Planes::Floats(values.to_vec())
+    }
 }
 
 /// A position from self-play with its training targets.
@@ -42,17 +77,8 @@ impl Sample {
         ply: u32,
     ) -> Sample {
         debug_assert_eq!(mask.len(), policy.len());
-        let binary = planes.iter().all(|&x| x == 0.0 || x == 1.0);
-        let planes = if binary {
-            Planes::Bits {
-                len: planes.len() as u32,
-                bits: pack(planes.iter().map(|&x| x == 1.0)),
-            }
-        } else {
-            Planes::Floats(planes.to_vec())
-        };
         Sample {
-            planes,
+            planes: Planes::compact(planes),
             mask: pack(mask.iter().copied()),
             policy,
             z,
@@ -67,6 +93,7 @@ impl Sample {
         match &self.planes {
             Planes::Bits { len, .. } => *len as usize,
             Planes::Floats(values) => values.len(),
+            Planes::BitsThenConstant { len, tail, .. } => (len + tail) as usize,
         }
     }
 
@@ -75,20 +102,26 @@ impl Sample {
         self.policy.len()
     }
 
-    /// Whether the planes are stored bit-packed.
+    /// Whether the planes are stored bit-packed (all of them, or all but a constant tail).
     pub fn is_packed(&self) -> bool {
-        matches!(self.planes, Planes::Bits { .. })
+        !matches!(self.planes, Planes::Floats(_))
     }
 
     /// Writes the planes into `out[..planes_len()]`.
     pub fn planes_into(&self, out: &mut [f32]) {
         match &self.planes {
-            Planes::Bits { len, bits } => {
-                for (i, o) in out[..*len as usize].iter_mut().enumerate() {
-                    *o = f32::from(u8::from(bit(bits, i)));
-                }
-            }
+            Planes::Bits { len, bits } => unpack(bits, &mut out[..*len as usize]),
             Planes::Floats(values) => out[..values.len()].copy_from_slice(values),
+            Planes::BitsThenConstant {
+                len,
+                bits,
+                tail,
+                value,
+            } => {
+                let (head, rest) = out.split_at_mut(*len as usize);
+                unpack(bits, head);
+                rest[..*tail as usize].fill(*value);
+            }
         }
     }
 
@@ -116,7 +149,9 @@ impl Sample {
     /// Whether the stored parts agree on their sizes (a decoded chunk is checked with this).
     pub(super) fn is_well_formed(&self) -> bool {
         let planes_ok = match &self.planes {
-            Planes::Bits { len, bits } => bits.len() == (*len as usize).div_ceil(8),
+            Planes::Bits { len, bits } | Planes::BitsThenConstant { len, bits, .. } => {
+                bits.len() == (*len as usize).div_ceil(8)
+            }
             Planes::Floats(_) => true,
         };
         planes_ok && self.mask.len() == self.policy.len().div_ceil(8)
@@ -136,6 +171,13 @@ fn pack(values: impl Iterator<Item = bool>) -> Vec<u8> {
     bytes
 }
 
+/// Writes the first `out.len()` packed values as 0.0/1.0.
+fn unpack(bits: &[u8], out: &mut [f32]) {
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f32::from(u8::from(bit(bits, i)));
+    }
+}
+
 fn bit(bytes: &[u8], i: usize) -> bool {
     (bytes[i / 8] >> (i % 8)) & 1 == 1
 }
@@ -152,6 +194,16 @@ mod tests {
         assert!(s.is_packed() && s.is_well_formed());
         assert_eq!(s.planes(), planes);
         assert_eq!(s.mask(), mask);
+    }
+
+    #[test]
+    fn a_constant_last_plane_is_kept_beside_the_bits() {
+        let mut planes: Vec<f32> = (0..20).map(|i| f32::from(u8::from(i % 3 == 0))).collect();
+        planes.extend([-0.75; 9]);
+        let s = Sample::new(&planes, &[true], vec![1.0], 0.0, 0.0, 0, 0);
+        assert!(s.is_packed() && s.is_well_formed());
+        assert_eq!(s.planes(), planes);
+        assert_eq!(s.planes_len(), 29);
     }
 
     #[test]
