@@ -216,7 +216,9 @@ pub fn check_meta<G: Game>(
             meta.game, meta.game_config
         ))
     })?;
-    if G::network_key(&stored) != G::network_key(game.config()) {
+    // A stored config that does not serialize back to itself has fields this game lacks.
+    let foreign = serde_json::to_value(&stored).ok().as_ref() != Some(&meta.game_config);
+    if foreign || G::network_key(&stored) != G::network_key(game.config()) {
         let config = serde_json::to_value(game.config()).unwrap_or(serde_json::Value::Null);
         return Err(NetError(format!(
             "checkpoint is for {} with config {}, not {}",
