@@ -56,6 +56,18 @@ pub trait ArenaGame: Game {
     /// has none.
     fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, GameError>;
 
+    /// The board size of a game with handicap stones and SGF records (Go); `None` elsewhere.
+    fn go_size(&self) -> Option<usize> {
+        None
+    }
+
+    /// The game from `self` (its start) through `moves` (GTP vertices) as SGF, with `result`
+    /// (`?` while it goes on); `None` for games without SGF.
+    fn moves_sgf(&self, moves: &[String], result: &str) -> Option<Result<String, SgfError>> {
+        let _ = (moves, result);
+        None
+    }
+
     /// The GTP commands that set an external engine up for a game from `start`.
     fn gtp_setup(start: &Self) -> Vec<String> {
         let _ = start;
@@ -165,22 +177,43 @@ impl ArenaGame for Go {
             Side::B => (&record.player_b, &record.player_a),
         };
         let result = sgf_result(self, record);
-        let config = self.config();
-        let game = GoGame {
-            size: config.size,
-            komi: f64::from(config.komi),
-            rules: if config.superko {
-                "Tromp-Taylor"
-            } else {
-                "Tromp-Taylor, simple ko"
-            },
-            black,
-            white,
-            result: &result,
-            moves: &record.moves,
-        };
-        Some(write_go(&game))
+        Some(go_sgf(
+            self.config(),
+            [black.as_str(), white.as_str()],
+            &result,
+            &record.moves,
+        ))
     }
+
+    fn go_size(&self) -> Option<usize> {
+        Some(self.size())
+    }
+
+    fn moves_sgf(&self, moves: &[String], result: &str) -> Option<Result<String, SgfError>> {
+        Some(go_sgf(self.config(), ["", ""], result, moves))
+    }
+}
+
+/// A Go game under `config` as SGF: `players` black and white, `result`, `moves`.
+fn go_sgf(
+    config: &GoConfig,
+    [black, white]: [&str; 2],
+    result: &str,
+    moves: &[String],
+) -> Result<String, SgfError> {
+    write_go(&GoGame {
+        size: config.size,
+        komi: f64::from(config.komi),
+        rules: if config.superko {
+            "Tromp-Taylor"
+        } else {
+            "Tromp-Taylor, simple ko"
+        },
+        black,
+        white,
+        result,
+        moves,
+    })
 }
 
 /// `B+3.5`, `W+0.5` or `0` for a Black-minus-White score.

@@ -9,7 +9,9 @@
 //! td:PATH[:OPTS]                     greedy on a TD(0) value table (`selfplay --method td0`)
 //! gtp:[time=S:]COMMAND LINE          an external GTP engine
 //! human                              a person at the terminal
-//! OPTS = key=value[,key=value...]    plus time=SECONDS and seed=S where they apply
+//! OPTS = key=value[,key=value...]    plus time=SECONDS and seed=S where they apply, and
+//!                                    resign=W for mcts and az (resign below win rate W for
+//!                                    3 moves in a row; off by default)
 //! ```
 //!
 //! Parsing checks only the text (and that an `az` path exists); whether a checkpoint fits the
@@ -99,7 +101,13 @@ pub struct PlayerSpec {
     pub time: Option<Duration>,
     /// Base seed of the player's random choices (mixed with the game number).
     pub seed: Option<u64>,
+    /// Resigns once its win rate has stayed below this for [`RESIGN_MOVES`] moves in a row
+    /// (search players; off unless given).
+    pub resign: Option<f32>,
 }
+
+/// Own moves in a row below the `resign=` win rate before a player resigns.
+pub const RESIGN_MOVES: usize = 3;
 
 /// Default simulations of `mcts`.
 pub const MCTS_SIMS: u32 = 1000;
@@ -142,6 +150,7 @@ impl FromStr for PlayerSpec {
             kind: Kind::Random,
             time: None,
             seed: None,
+            resign: None,
         };
         let options = match head {
             "random" | "solver" | "mcts" => rest.unwrap_or(""),
@@ -248,8 +257,10 @@ fn parse_gtp(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
 /// The keys each kind accepts.
 fn allowed(kind: &str) -> &'static [&'static str] {
     match kind {
-        "mcts" => &["sims", "c", "rollouts", "time", "seed"],
-        "az" => &["sims", "search", "batch", "c", "fpu", "sym", "time", "seed"],
+        "mcts" => &["sims", "c", "rollouts", "time", "seed", "resign"],
+        "az" => &[
+            "sims", "search", "batch", "c", "fpu", "sym", "time", "seed", "resign",
+        ],
         "gtp" => &["time"],
         "td" => &["seed"],
         "human" => &[],
@@ -287,6 +298,7 @@ fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), Strin
     match (key, &mut spec.kind) {
         ("time", _) => spec.time = Some(seconds(value)?),
         ("seed", _) => spec.seed = Some(number(key, value)?),
+        ("resign", _) => spec.resign = Some(win_rate(key, value)?),
         ("sims", Kind::Mcts { sims, .. }) => *sims = Some(positive(key, value)?),
         ("sims", Kind::Az { sims, .. }) => *sims = Some(number(key, value)?),
         ("c", Kind::Mcts { c, .. }) => *c = non_negative(key, value)?,
@@ -332,6 +344,14 @@ fn non_negative(key: &str, value: &str) -> Result<f32, String> {
     match value.parse::<f32>() {
         Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
         _ => Err(format!("{key}={value} is not a number >= 0")),
+    }
+}
+
+/// A win rate strictly between 0 and 1/2.
+fn win_rate(key: &str, value: &str) -> Result<f32, String> {
+    match value.parse::<f32>() {
+        Ok(x) if x > 0.0 && x < 0.5 => Ok(x),
+        _ => Err(format!("{key}={value} is not a win rate between 0 and 0.5")),
     }
 }
 

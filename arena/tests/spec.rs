@@ -29,7 +29,9 @@ fn simple_players_and_options() {
             rollouts: 3
         }
     );
-    assert_eq!((m.seed, m.time), (Some(9), None));
+    assert_eq!((m.seed, m.time, m.resign), (Some(9), None, None));
+    assert_eq!(parse("mcts:resign=0.05").resign, Some(0.05));
+    assert!(error("mcts:resign=0.5").contains("resign=0.5 is not a win rate between 0 and 0.5"));
     assert_eq!(
         parse("mcts:time=0.25").time,
         Some(Duration::from_millis(250))
@@ -129,7 +131,7 @@ fn malformed_specs_say_what_is_wrong() {
         ("mcts:sims=0", "sims must be at least 1"),
         (
             "mcts:bogus=1",
-            "unknown option 'bogus' (mcts takes sims, c, rollouts, time, seed)",
+            "unknown option 'bogus' (mcts takes sims, c, rollouts, time, seed, resign)",
         ),
         ("mcts:sims", "option 'sims' needs a value"),
         ("mcts:sims=1,sims=2", "option 'sims' is given twice"),

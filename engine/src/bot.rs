@@ -66,6 +66,18 @@ pub trait Bot<G: Game>: Send {
 
     /// A new game begins: forget the old one.
     fn reset(&mut self) {}
+
+    /// [`Bot::choose`] with its search in view: `go_on` sees the tree after each batch of leaves
+    /// and returns `false` to end the search early (the move is then chosen from what it found;
+    /// the next search spends a whole budget). `None` for a bot without a search tree.
+    fn choose_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Decision, BotError>> {
+        let _ = (game, go_on);
+        None
+    }
 }
 
 /// Uniformly random legal moves, seeded.
@@ -164,26 +176,7 @@ impl<G: Game, E: Evaluator<G> + Send> Bot<G> for MctsBot<G, E> {
     }
 
     fn choose(&mut self, game: &G) -> Result<Decision, BotError> {
-        if game.status().is_over() {
-            return Err(BotError::GameOver);
-        }
-        let search = match &mut self.search {
-            Some(s) if same_position(s.root(), game) => s,
-            Some(s) => {
-                s.set_root(game.clone())?;
-                s
-            }
-            none => none.insert(Search::new(game.clone(), self.config)?),
-        };
-        let result = search.run(&mut self.evaluator)?;
-        let decision = Decision {
-            action: result.action,
-            value: Some(result.value),
-            top: result.top(),
-            pv: result.pv.clone(),
-        };
-        self.last = Some(result);
-        Ok(decision)
+        self.search_and_choose(game, &mut |_| true)
     }
 
     fn observe(&mut self, game: &G, action: Action) {
@@ -198,6 +191,47 @@ impl<G: Game, E: Evaluator<G> + Send> Bot<G> for MctsBot<G, E> {
     fn reset(&mut self) {
         self.search = None;
         self.last = None;
+    }
+
+    fn choose_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Decision, BotError>> {
+        Some(self.search_and_choose(game, go_on))
+    }
+}
+
+impl<G: Game, E: Evaluator<G> + Send> MctsBot<G, E> {
+    /// Searches `game` (reusing the tree where it is the root) while `go_on` agrees.
+    fn search_and_choose(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Result<Decision, BotError> {
+        if game.status().is_over() {
+            return Err(BotError::GameOver);
+        }
+        let search = match &mut self.search {
+            Some(s) if same_position(s.root(), game) => s,
+            Some(s) => {
+                s.set_root(game.clone())?;
+                s
+            }
+            none => none.insert(Search::new(game.clone(), self.config)?),
+        };
+        let result = search.run_until(&mut self.evaluator, go_on);
+        // A search ended early would otherwise be resumed, not begun, by the next one.
+        search.restart();
+        let result = result?;
+        let decision = Decision {
+            action: result.action,
+            value: Some(result.value),
+            top: result.top(),
+            pv: result.pv.clone(),
+        };
+        self.last = Some(result);
+        Ok(decision)
     }
 }
 

@@ -73,7 +73,8 @@ impl GameTask for Play {
         let (stdin, stdout) = (io::stdin(), io::stdout());
         let done = if self.gtp {
             eprintln!("{}", self.opponent);
-            serve(start, engine, self.seed, stdin.lock(), stdout.lock())
+            let input = io::BufReader::new(io::stdin());
+            serve(start, engine, self.seed, input, stdout.lock())
         } else {
             println!("{}", self.opponent);
             let options = SessionOptions {

@@ -5,7 +5,7 @@
 //! value `[]` (FF\[4\]). Black moves first; handicap stones are not written.
 
 /// GTP column letters (no `I`), enough for the largest GTP board, 25 x 25.
-const GTP_COLUMNS: &[u8] = b"ABCDEFGHJKLMNOPQRSTUVWXYZ";
+pub(crate) const GTP_COLUMNS: &[u8] = b"ABCDEFGHJKLMNOPQRSTUVWXYZ";
 
 /// A finished Go game, as the SGF header and move list need it.
 #[derive(Clone, Debug, PartialEq)]

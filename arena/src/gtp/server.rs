@@ -9,14 +9,18 @@
 use std::io::{self, BufRead, Write};
 use std::time::Duration;
 
+use rzero_engine::search::Search;
 use rzero_engine::{Action, Player};
 
-use super::protocol::{Command, lossy_lines, parse_color, parse_command, response};
+use super::analyze::{ANALYZE_COMMANDS, MAX_ANALYSIS_NODES, Request, Stream};
+use super::handicap;
+use super::input::Input;
+use super::protocol::{Command, color_name, parse_color, parse_command, response};
 use crate::games::ArenaGame;
 use crate::players::{Contestant, Turn};
 
-/// The commands every game answers.
-const COMMANDS: [&str; 16] = [
+/// The commands every game answers (those of [`GO_COMMANDS`] Go only).
+const COMMANDS: [&str; 23] = [
     "protocol_version",
     "name",
     "version",
@@ -33,6 +37,28 @@ const COMMANDS: [&str; 16] = [
     "time_settings",
     "time_left",
     "final_score",
+    "kgs-time_settings",
+    "gogui-analyze_commands",
+    "fixed_handicap",
+    "place_free_handicap",
+    "set_free_handicap",
+    "printsgf",
+];
+
+/// The commands only Go answers.
+const GO_COMMANDS: [&str; 5] = [
+    "final_score",
+    "fixed_handicap",
+    "place_free_handicap",
+    "set_free_handicap",
+    "printsgf",
+];
+
+/// GoGui's analysis menu: `type/label/command`, Go's entries last.
+const GOGUI_ANALYZE: [&str; 3] = [
+    "string/Show board/showboard",
+    "string/Final score/final_score",
+    "string/Game as SGF/printsgf",
 ];
 
 /// Moves assumed left in the main time, to split it into a time per move.
@@ -90,12 +116,13 @@ struct Server<G: ArenaGame> {
 /// What a command handler returns: the response text, or the failure message.
 type Answer = Result<String, String>;
 
-/// Answers GTP commands from `input` on `output` until `quit` or the end of the input.
+/// Answers GTP commands from `input` (read on a thread of its own) on `output` until `quit` or
+/// the end of the input.
 pub fn serve<G: ArenaGame>(
     start: G,
     engine: Box<dyn Contestant<G>>,
     seed: u64,
-    input: impl BufRead,
+    input: impl BufRead + Send + 'static,
     mut output: impl Write,
 ) -> io::Result<()> {
     let mut server = Server {
@@ -108,10 +135,15 @@ pub fn serve<G: ArenaGame>(
         clock: Clock::default(),
     };
     server.new_game().map_err(io::Error::other)?;
-    for line in lossy_lines(input) {
+    let mut input = Input::spawn(input);
+    while let Some(line) = input.next_line() {
         let Some(command) = parse_command(&line?) else {
             continue;
         };
+        if let Some(request) = Request::parse(&command.name, &command.args) {
+            server.analyze(&command, request, &mut input, &mut output)?;
+            continue;
+        }
         let answer = server.handle(&command);
         let (ok, text) = match &answer {
             Ok(text) => (true, text.as_str()),
@@ -134,7 +166,8 @@ impl<G: ArenaGame> Server<G> {
     }
 
     fn known(&self, name: &str) -> bool {
-        COMMANDS.contains(&name) && (name != "final_score" || self.start.final_score().is_some())
+        let ours = COMMANDS.contains(&name) || ANALYZE_COMMANDS.contains(&name);
+        ours && (!GO_COMMANDS.contains(&name) || self.start.go_size().is_some())
     }
 
     fn handle(&mut self, c: &Command) -> Answer {
@@ -158,12 +191,29 @@ impl<G: ArenaGame> Server<G> {
             "showboard" => Ok(format!("\n{}", self.current())),
             "final_score" => Ok(self.current().final_score().unwrap_or_default()),
             "time_settings" => self.time_settings(&c.args),
-            _ => self.time_left(&c.args),
+            "time_left" => self.time_left(&c.args),
+            "kgs-time_settings" => self.kgs_time_settings(&c.args),
+            "gogui-analyze_commands" => Ok(self.gogui_analyze_commands()),
+            "fixed_handicap" => self.handicap(arg(0), false),
+            "place_free_handicap" => self.handicap(arg(0), true),
+            "set_free_handicap" => self.set_free_handicap(&c.args),
+            _ => self.printsgf(arg(0)),
         }
     }
 
+    fn gogui_analyze_commands(&self) -> String {
+        let go = self.start.go_size().is_some();
+        let entries = if go {
+            &GOGUI_ANALYZE[..]
+        } else {
+            &GOGUI_ANALYZE[..1]
+        };
+        entries.join("\n")
+    }
+
     fn list_commands(&self) -> String {
-        let names: Vec<&str> = COMMANDS.into_iter().filter(|n| self.known(n)).collect();
+        let all = COMMANDS.into_iter().chain(ANALYZE_COMMANDS);
+        let names: Vec<&str> = all.filter(|n| self.known(n)).collect();
         names.join("\n")
     }
 
@@ -263,6 +313,15 @@ impl<G: ArenaGame> Server<G> {
     }
 
     fn genmove(&mut self, color: Option<&str>) -> Answer {
+        self.generate(color, None)
+    }
+
+    /// `genmove`, with the player's search watched by `watch` where it has one.
+    fn generate(
+        &mut self,
+        color: Option<&str>,
+        watch: Option<&mut dyn FnMut(&Search<G>) -> bool>,
+    ) -> Answer {
         let player = color.and_then(parse_color).ok_or("invalid color")?;
         if let Some((pass, _)) = self.pass_for(player)? {
             self.apply(pass, true)?;
@@ -275,9 +334,9 @@ impl<G: ArenaGame> Server<G> {
             };
         }
         self.engine.set_move_time(self.clock.per_move(player));
-        let turn = self
-            .engine
-            .turn(&game)
+        let watched = watch.and_then(|w| self.engine.turn_watched(&game, w));
+        let turn = watched
+            .unwrap_or_else(|| self.engine.turn(&game))
             .map_err(|e| format!("engine failed: {e}"))?;
         let Turn::Play(decision) = turn else {
             return Ok("resign".into());
@@ -287,6 +346,74 @@ impl<G: ArenaGame> Server<G> {
         }
         self.apply(decision.action, false)?;
         Ok(game.action_name(decision.action))
+    }
+
+    /// Answers an analysis command (see [`super::analyze`]), writing as the search goes: the
+    /// `genmove` forms until the move's budget is spent, the others until the next line of input
+    /// arrives (or the search can grow no further).
+    fn analyze(
+        &mut self,
+        command: &Command,
+        request: Result<Request, String>,
+        input: &mut Input,
+        out: &mut impl Write,
+    ) -> io::Result<()> {
+        let id = command.id.as_deref();
+        let request = match request {
+            Ok(request) => request,
+            Err(message) => {
+                out.write_all(response(id, false, &message).as_bytes())?;
+                return out.flush();
+            }
+        };
+        let mut stream = Stream::new(out, id, &request);
+        if request.genmove {
+            let color = request.player.map(color_name);
+            let mut watch = |search: &Search<G>| {
+                stream.watch(search);
+                !stream.failed()
+            };
+            return match self.generate(color, Some(&mut watch)) {
+                Ok(vertex) => stream.finish(Some(&format!("play {vertex}"))),
+                Err(message) => stream.fail(&message),
+            };
+        }
+        let game = match self.analysed(request.player) {
+            Ok(game) => game,
+            Err(message) => return stream.fail(&message),
+        };
+        loop {
+            let (before, mut full) = (stream.batches, false);
+            let watched = self.engine.turn_watched(&game, &mut |search| {
+                stream.watch(search);
+                full = search.tree_size() >= MAX_ANALYSIS_NODES;
+                !(full || stream.failed() || input.arrived())
+            });
+            match watched {
+                None => return stream.fail("the player has no search to analyse"),
+                Some(Err(e)) => return stream.fail(&format!("engine failed: {e}")),
+                Some(Ok(_)) => {}
+            }
+            if stream.failed() || input.arrived() {
+                break;
+            }
+            // A proven root or a full tree: nothing more to search.
+            if full || stream.batches == before {
+                input.wait();
+                break;
+            }
+        }
+        stream.finish(None)
+    }
+
+    /// The position to analyse for `player` (after a pass where the other side is to move).
+    fn analysed(&self, player: Option<Player>) -> Result<G, String> {
+        let pass = player.map(|p| self.pass_for(p)).transpose()?.flatten();
+        let game = pass.map_or_else(|| self.current().clone(), |(_, after)| after);
+        if game.status().is_over() {
+            return Err("the game is over".into());
+        }
+        Ok(game)
     }
 
     fn undo(&mut self) -> Answer {
@@ -325,6 +452,99 @@ impl<G: ArenaGame> Server<G> {
         Ok(String::new())
     }
 
+    /// KGS's time systems onto the clock: `none`, `absolute MAIN`, `byoyomi MAIN PERIOD
+    /// PERIODS` (a period a move, so as Canadian with one stone) and `canadian MAIN BYO STONES`.
+    fn kgs_time_settings(&mut self, args: &[String]) -> Answer {
+        let Some((system, numbers)) = args.split_first() else {
+            return Err("syntax error".into());
+        };
+        fn settings(main: &str, byo: &str, stones: &str) -> [String; 3] {
+            [main, byo, stones].map(str::to_string)
+        }
+        match (system.to_ascii_lowercase().as_str(), numbers) {
+            ("none", []) => {
+                self.clock = Clock::default();
+                Ok(String::new())
+            }
+            ("absolute", [main]) => self.time_settings(&settings(main, "0", "0")),
+            ("byoyomi", [main, period, periods]) if periods.parse::<u32>().is_ok() => {
+                self.time_settings(&settings(main, period, "1"))
+            }
+            ("canadian", [main, byo, stones]) => self.time_settings(&settings(main, byo, stones)),
+            _ => Err("syntax error".into()),
+        }
+    }
+
+    /// `fixed_handicap N` (the specification's layout) and `place_free_handicap N` (the same
+    /// points: the engine may place fewer than asked, at most the layout's maximum): black
+    /// stones on the empty board, white then to move.
+    fn handicap(&mut self, stones: Option<&str>, free: bool) -> Answer {
+        let size = self.start.go_size().ok_or("unknown command")?;
+        let stones: usize = stones
+            .and_then(|s| s.parse().ok())
+            .ok_or("invalid number of stones")?;
+        if !self.moves.is_empty() {
+            return Err("board not empty".into());
+        }
+        let placed = if free {
+            stones.min(handicap::max_fixed(size))
+        } else {
+            stones
+        };
+        let vertices = handicap::fixed_points(size, placed)?;
+        self.place_handicap(&vertices)?;
+        Ok(vertices.join(" "))
+    }
+
+    /// `set_free_handicap V...`: black stones where the controller says, on the empty board.
+    fn set_free_handicap(&mut self, vertices: &[String]) -> Answer {
+        if !self.moves.is_empty() {
+            return Err("board not empty".into());
+        }
+        if vertices.len() < 2 {
+            return Err("invalid number of stones".into());
+        }
+        self.place_handicap(vertices)?;
+        Ok(String::new())
+    }
+
+    /// Plays `vertices` for black (white passing between them); all or none.
+    fn place_handicap(&mut self, vertices: &[String]) -> Result<(), String> {
+        for vertex in vertices {
+            if let Err(message) = self.play(Some("b"), Some(vertex.as_str())) {
+                while !self.moves.is_empty() {
+                    self.undo()?;
+                }
+                return Err(format!("{message}: {vertex}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// `printsgf [FILE]`: the game so far as SGF, as the response or into `FILE` (written whole
+    /// or not at all).
+    fn printsgf(&self, file: Option<&str>) -> Answer {
+        let game = self.current();
+        let moves: Vec<String> = (self.positions.iter().zip(&self.moves))
+            .map(|(position, &(action, _))| position.action_name(action))
+            .collect();
+        let result = if game.status().is_over() {
+            game.final_score().unwrap_or_default()
+        } else {
+            "?".into()
+        };
+        let sgf = self
+            .start
+            .moves_sgf(&moves, &result)
+            .ok_or("unknown command")?;
+        let sgf = sgf.map_err(|e| e.to_string())?;
+        let Some(file) = file else {
+            return Ok(sgf);
+        };
+        write_atomically(file, &sgf).map_err(|e| format!("cannot write {file}: {e}"))?;
+        Ok(String::new())
+    }
+
     fn time_left(&mut self, args: &[String]) -> Answer {
         let [color, time, stones] = args else {
             return Err("syntax error".into());
@@ -335,6 +555,13 @@ impl<G: ArenaGame> Server<G> {
         self.clock.left[player.index()] = Some((time.max(0.0), stones));
         Ok(String::new())
     }
+}
+
+/// Writes `text` to `path` through a temporary file beside it, so `path` is never half written.
+fn write_atomically(path: &str, text: &str) -> io::Result<()> {
+    let temporary = format!("{path}.tmp");
+    std::fs::write(&temporary, format!("{text}\n"))?;
+    std::fs::rename(&temporary, path)
 }
 
 /// A clock's number of seconds: finite (`inf` and `NaN` parse as floats but are no time).

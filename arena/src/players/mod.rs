@@ -13,16 +13,16 @@ pub mod solver;
 use std::path::Path;
 use std::time::Duration;
 
-use rzero_engine::bot::{Bot, MctsBot, RandomBot};
+use rzero_engine::bot::{Bot, Decision, MctsBot, RandomBot};
 use rzero_engine::evaluators::RolloutEvaluator;
 use rzero_engine::network::InferenceNet;
-use rzero_engine::search::{Algorithm, Budget, SearchConfig};
+use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
 use rzero_engine::td::{TdBot, ValueTable};
-use rzero_engine::{Action, Game};
+use rzero_engine::{Action, Game, Status};
 
 use crate::games::ArenaGame;
 use crate::gtp::client::GtpPlayer;
-use crate::spec::{Kind, MCTS_SIMS, PlayerSpec, simulations};
+use crate::spec::{Kind, MCTS_SIMS, PlayerSpec, RESIGN_MOVES, simulations};
 pub use error::PlayerError;
 use network::{AzSettings, az_bot, load_network};
 pub use rzero_engine::contest::{Contestant, Failure, Turn};
@@ -39,6 +39,11 @@ pub struct BotPlayer<G: Game> {
     seed: u64,
     own_time: Option<Duration>,
     time: Option<Duration>,
+    /// Whether a move that wins at once is played without asking the bot (search players).
+    finishes: bool,
+    /// The `resign=` win rate, and the player's moves in a row below it.
+    resign: Option<f32>,
+    hopeless: usize,
 }
 
 impl<G: Game> BotPlayer<G> {
@@ -51,7 +56,31 @@ impl<G: Game> BotPlayer<G> {
             seed: spec.seed.unwrap_or(0),
             own_time: spec.time,
             time: spec.time,
+            finishes: matches!(spec.kind, Kind::Mcts { .. } | Kind::Az { .. }),
+            resign: spec.resign,
+            hopeless: 0,
         }
+    }
+
+    /// `decision` as this player's turn: a resignation once its win rate has stayed below the
+    /// `resign=` threshold for [`RESIGN_MOVES`] moves in a row.
+    fn judged(&mut self, decision: Decision) -> Turn {
+        let (Some(threshold), Some(value)) = (self.resign, decision.value) else {
+            return Turn::Play(decision);
+        };
+        let below = (value + 1.0) / 2.0 < threshold;
+        self.hopeless = if below { self.hopeless + 1 } else { 0 };
+        if self.hopeless >= RESIGN_MOVES {
+            Turn::Resign
+        } else {
+            Turn::Play(decision)
+        }
+    }
+
+    /// The move that ends `game` at once in the mover's favour, where this player takes one.
+    fn finishing(&self, game: &G) -> Option<Turn> {
+        let action = self.finishes.then(|| winning_end(game)).flatten()?;
+        Some(Turn::Play(Decision::just(action)))
     }
 
     fn bot(&mut self) -> Result<&mut Box<dyn Bot<G>>, Failure> {
@@ -73,11 +102,16 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
         self.start = start.clone();
         self.seed = seed;
         self.bot = None;
+        self.hopeless = 0;
         self.bot().map(|_| ())
     }
 
     fn turn(&mut self, game: &G) -> Result<Turn, Failure> {
-        Ok(Turn::Play(self.bot()?.choose(game)?))
+        if let Some(turn) = self.finishing(game) {
+            return Ok(turn);
+        }
+        let decision = self.bot()?.choose(game)?;
+        Ok(self.judged(decision))
     }
 
     fn observe(&mut self, game: &G, action: Action) -> Result<(), Failure> {
@@ -97,6 +131,40 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
             self.bot = None;
         }
     }
+
+    fn turn_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Turn, Failure>> {
+        let chosen = match self.bot() {
+            Ok(bot) => bot.choose_watched(game, go_on)?,
+            Err(e) => return Some(Err(e)),
+        };
+        // The search still runs, for what it shows.
+        let turn = match (self.finishing(game), chosen) {
+            (_, Err(e)) => Err(Failure::from(e)),
+            (Some(turn), _) => Ok(turn),
+            (None, Ok(decision)) => Ok(self.judged(decision)),
+        };
+        Some(turn)
+    }
+}
+
+/// A legal move after which the mover has won: in Go, a pass after the opponent's pass when the
+/// count (area scoring with komi) wins. A search can miss it where the move's prior is low, the
+/// pass's above all; found here by trying every move.
+pub fn winning_end<G: Game>(game: &G) -> Option<Action> {
+    let mover = game.to_move();
+    let mut after = game.clone();
+    (0..game.num_actions()).find(|&action| {
+        if !game.is_legal(action) {
+            return false;
+        }
+        after.clone_from(game);
+        after.play(action);
+        after.status() == Status::Won(mover)
+    })
 }
 
 /// The TD(0) table `path` names: the file, or the `td0.json` of a TD run directory.

@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use crate::bot::{Bot, BotError, Decision};
 use crate::game::{Action, Game};
+use crate::search::Search;
 
 /// What a player does on its turn.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +56,16 @@ pub trait Contestant<G: Game> {
     fn set_move_time(&mut self, time: Option<Duration>) {
         let _ = time;
     }
+    /// [`Contestant::turn`] with its search in view (see [`Bot::choose_watched`]); `None` for a
+    /// player without a search tree.
+    fn turn_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Turn, Failure>> {
+        let _ = (game, go_on);
+        None
+    }
 }
 
 /// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a
@@ -84,5 +95,14 @@ impl<G: Game> Contestant<G> for BotSeat<'_, G> {
     fn undo(&mut self, _plies: usize) -> Result<(), Failure> {
         self.0.reset();
         Ok(())
+    }
+
+    fn turn_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Turn, Failure>> {
+        let chosen = self.0.choose_watched(game, go_on)?;
+        Some(chosen.map(Turn::Play).map_err(Failure::from))
     }
 }

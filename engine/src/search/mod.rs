@@ -12,6 +12,7 @@
 //! Values are in [-1, 1]; every public value is from the point of view of the player to move at
 //! the root, and Q-values of actions from the point of view of the player choosing them.
 
+mod analysis;
 mod batch;
 mod config;
 mod error;
@@ -36,6 +37,7 @@ use rand::rngs::SmallRng;
 use crate::evaluator::Evaluator;
 use crate::game::{Action, Game, Player};
 
+pub use analysis::MoveStats;
 pub use batch::{Leaves, SearchPool};
 pub use config::{Algorithm, Budget, Dirichlet, SearchConfig, defaults};
 pub use error::SearchError;
@@ -212,9 +214,20 @@ impl<G: Game> Search<G> {
         &mut self,
         evaluator: &mut E,
     ) -> Result<SearchResult, SearchError> {
+        self.run_until(evaluator, &mut |_| true)
+    }
+
+    /// [`Search::run`], asking `go_on` after each batch whether to go on: `false` ends the search
+    /// there, its budget unspent (analysis tools report the tree while it grows and stop it when
+    /// their next command arrives).
+    pub fn run_until<E: Evaluator<G> + ?Sized>(
+        &mut self,
+        evaluator: &mut E,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Result<SearchResult, SearchError> {
         self.restart_if_done();
         let mut batch = std::mem::take(&mut self.batch);
-        let outcome = self.run_batches(&mut batch, evaluator);
+        let outcome = self.run_batches(&mut batch, evaluator, go_on);
         self.batch = batch;
         outcome?;
         self.result()
@@ -224,6 +237,7 @@ impl<G: Game> Search<G> {
         &mut self,
         batch: &mut Batch<G>,
         evaluator: &mut E,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
     ) -> Result<(), SearchError> {
         loop {
             batch.leaves.clear();
@@ -232,6 +246,9 @@ impl<G: Game> Search<G> {
             }
             batch.evaluate(evaluator, self.num_actions);
             self.feed(&batch.priors, &batch.values)?;
+            if !go_on(self) {
+                return Ok(());
+            }
         }
     }
 

@@ -148,7 +148,7 @@ impl<G: Game> Search<G> {
     }
 
     /// The chosen move, then the most visited child at each step down.
-    fn principal_variation(&self, chosen: usize) -> Vec<Action> {
+    pub(super) fn principal_variation(&self, chosen: usize) -> Vec<Action> {
         let mut pv = vec![self.tree.node(chosen).action()];
         let mut node = chosen;
         loop {

@@ -1,0 +1,268 @@
+//! GTP analysis for GUIs: Leela Zero's `lz-analyze` and `lz-genmove_analyze` (Lizzie, Sabaki),
+//! KataGo's `kata-analyze` and `kata-genmove_analyze`, and Sabaki's `analyze` and
+//! `genmove_analyze` (Leela Zero's format).
+//!
+//! Arguments: `[COLOR] [INTERVAL] [KEY VALUE]...`, the interval in centiseconds (also as the
+//! pair `interval N`); `minmoves N` and `maxmoves N` bound the moves shown. `ownership`,
+//! `ownershipStdev`, `movesOwnership`, `pvVisits` and `rootInfo` are accepted and nothing is
+//! printed for them: the network has no ownership head. No score head either, so no
+//! `scoreLead`. `avoid` and `allow` are refused.
+//!
+//! The response is `=` (with the id), then one line per interval with an `info` entry per move,
+//! best first: `info move D4 visits 10 winrate 5000 prior 1234 order 0 pv D4 C6` (Leela Zero:
+//! winrate and prior in 1/10000 as integers) or `info move D4 visits 10 utility 0.0 winrate 0.5
+//! prior 0.1234 order 0 pv D4 C6` (KataGo: floats; utility is the value in [-1, 1]), winrates
+//! for the side to move. The analysis runs until the next command line arrives; an empty line
+//! ends the response. The `genmove` forms search the move's budget instead and end with
+//! `play VERTEX`.
+
+use std::fmt::Write as _;
+use std::io::{self, Write};
+use std::time::{Duration, Instant};
+
+use rzero_engine::search::{MoveStats, Search};
+use rzero_engine::{Game, Player};
+
+use super::protocol::{parse_color, response};
+
+/// The analysis commands, as `list_commands` names them.
+pub const ANALYZE_COMMANDS: [&str; 6] = [
+    "lz-analyze",
+    "lz-genmove_analyze",
+    "kata-analyze",
+    "kata-genmove_analyze",
+    "analyze",
+    "genmove_analyze",
+];
+
+/// The tree size (nodes of 32 bytes: 512 MiB) at which a long analysis stops growing the tree.
+pub const MAX_ANALYSIS_NODES: usize = 1 << 24;
+
+/// The interval when none is given.
+const DEFAULT_INTERVAL: Duration = Duration::from_secs(1);
+
+/// Whose output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dialect {
+    /// Leela Zero: winrate and prior as integers in 1/10000.
+    Leela,
+    /// KataGo: floats in [0, 1], and the utility.
+    Kata,
+}
+
+/// A parsed analysis command.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Request {
+    /// The output format.
+    pub dialect: Dialect,
+    /// Whether it generates a move (`*genmove_analyze`) rather than analysing until stopped.
+    pub genmove: bool,
+    /// The side to analyse for (required by the `genmove` forms).
+    pub player: Option<Player>,
+    /// Time between output lines.
+    pub interval: Duration,
+    /// Moves shown at least (unvisited ones by prior where too few are visited).
+    pub min_moves: usize,
+    /// Moves shown at most.
+    pub max_moves: usize,
+}
+
+/// Keys accepted with a boolean whose output this engine cannot give (no ownership head).
+const SILENT_KEYS: [&str; 5] = [
+    "ownership",
+    "ownershipstdev",
+    "movesownership",
+    "pvvisits",
+    "rootinfo",
+];
+
+impl Request {
+    /// The request `name` and `args` make; `None` when `name` is no analysis command.
+    pub fn parse(name: &str, args: &[String]) -> Option<Result<Request, String>> {
+        let (dialect, genmove) = match name {
+            "lz-analyze" | "analyze" => (Dialect::Leela, false),
+            "lz-genmove_analyze" | "genmove_analyze" => (Dialect::Leela, true),
+            "kata-analyze" => (Dialect::Kata, false),
+            "kata-genmove_analyze" => (Dialect::Kata, true),
+            _ => return None,
+        };
+        let mut request = Request {
+            dialect,
+            genmove,
+            player: None,
+            interval: DEFAULT_INTERVAL,
+            min_moves: 0,
+            max_moves: usize::MAX,
+        };
+        Some(request.read_args(args).map(|()| request))
+    }
+
+    fn read_args(&mut self, args: &[String]) -> Result<(), String> {
+        let mut rest = args;
+        if let Some((first, tail)) = rest.split_first()
+            && let Some(player) = parse_color(first)
+        {
+            self.player = Some(player);
+            rest = tail;
+        }
+        if self.genmove && self.player.is_none() {
+            return Err("invalid color".into());
+        }
+        if let Some((first, tail)) = rest.split_first()
+            && let Ok(cs) = first.parse()
+        {
+            self.interval = centiseconds(cs);
+            rest = tail;
+        }
+        while let Some((key, tail)) = rest.split_first() {
+            let value = tail.first().ok_or("syntax error")?;
+            let number = || value.parse::<u64>().map_err(|_| "syntax error".to_string());
+            match key.to_ascii_lowercase().as_str() {
+                "interval" => self.interval = centiseconds(number()?),
+                "minmoves" => self.min_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
+                "maxmoves" => self.max_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
+                "avoid" | "allow" => return Err(format!("{key} is not supported")),
+                k if SILENT_KEYS.contains(&k) => {
+                    if !["true", "false"].contains(&value.to_ascii_lowercase().as_str()) {
+                        return Err("syntax error".into());
+                    }
+                }
+                _ => return Err("syntax error".into()),
+            }
+            rest = &tail[1..];
+        }
+        Ok(())
+    }
+
+    /// One output line: an `info` entry for each move shown; empty when none is.
+    pub fn info_line<G: Game>(&self, game: &G, moves: &[MoveStats]) -> String {
+        let visited = moves.iter().take_while(|m| m.visits > 0).count();
+        let shown = visited.max(self.min_moves).min(self.max_moves);
+        let mut line = String::new();
+        for (order, m) in moves.iter().take(shown).enumerate() {
+            let winrate = (f64::from(m.q) + 1.0) / 2.0;
+            let prior = f64::from(m.prior);
+            if !line.is_empty() {
+                line.push(' ');
+            }
+            let vertex = game.action_name(m.action);
+            let _ = match self.dialect {
+                Dialect::Leela => write!(
+                    line,
+                    "info move {vertex} visits {} winrate {} prior {} order {order} pv",
+                    m.visits,
+                    per_10000(winrate),
+                    per_10000(prior)
+                ),
+                Dialect::Kata => write!(
+                    line,
+                    "info move {vertex} visits {} utility {:.6} winrate {winrate:.6} prior \
+                     {prior:.6} order {order} pv",
+                    m.visits, m.q
+                ),
+            };
+            let mut position = game.clone();
+            for &action in &m.pv {
+                let _ = write!(line, " {}", position.action_name(action));
+                position.play(action);
+            }
+        }
+        line
+    }
+}
+
+fn centiseconds(cs: u64) -> Duration {
+    Duration::from_millis(cs.saturating_mul(10))
+}
+
+/// A share in [0, 1] as an integer in 1/10000.
+fn per_10000(share: f64) -> u32 {
+    (share.clamp(0.0, 1.0) * 10_000.0).round() as u32
+}
+
+/// An analysis response being written: `=` on the first line, the info lines, the end.
+pub struct Stream<'a, W: Write> {
+    out: &'a mut W,
+    id: Option<String>,
+    request: &'a Request,
+    started: bool,
+    last: Instant,
+    /// Searches watched (batches seen), so the caller can tell a search that did nothing.
+    pub batches: u64,
+    error: Option<io::Error>,
+}
+
+impl<'a, W: Write> Stream<'a, W> {
+    /// A response to the command with `id`, nothing written yet.
+    pub fn new(out: &'a mut W, id: Option<&str>, request: &'a Request) -> Self {
+        Stream {
+            out,
+            id: id.map(str::to_string),
+            request,
+            started: false,
+            last: Instant::now(),
+            batches: 0,
+            error: None,
+        }
+    }
+
+    /// After a search batch: writes the root's moves when the interval has passed.
+    pub fn watch<G: Game>(&mut self, search: &Search<G>) {
+        self.batches += 1;
+        if self.last.elapsed() < self.request.interval {
+            return;
+        }
+        self.last = Instant::now();
+        let line = self.request.info_line(search.root(), &search.analysis());
+        if !line.is_empty() {
+            self.write_line(&line);
+        }
+    }
+
+    /// Whether writing failed (the controller is gone).
+    pub fn failed(&self) -> bool {
+        self.error.is_some()
+    }
+
+    fn write_raw(&mut self, text: &str) {
+        if self.error.is_none() {
+            let written = self.out.write_all(text.as_bytes());
+            self.error = written.and_then(|()| self.out.flush()).err();
+        }
+    }
+
+    /// Writes the response's first line, once.
+    fn start(&mut self) {
+        if !self.started {
+            self.started = true;
+            let header = format!("={}\n", self.id.as_deref().unwrap_or(""));
+            self.write_raw(&header);
+        }
+    }
+
+    fn write_line(&mut self, line: &str) {
+        self.start();
+        self.write_raw(&format!("{line}\n"));
+    }
+
+    /// Ends a successful response, with `last` as its final line (`play VERTEX`) if given.
+    pub fn finish(mut self, last: Option<&str>) -> io::Result<()> {
+        self.start();
+        if let Some(line) = last {
+            self.write_line(line);
+        }
+        self.write_raw("\n");
+        self.error.map_or(Ok(()), Err)
+    }
+
+    /// Ends the response with `message` as a failure, or, once lines are out, as it stands.
+    pub fn fail(self, message: &str) -> io::Result<()> {
+        if self.started {
+            return self.finish(None);
+        }
+        let id = self.id.as_deref();
+        self.out
+            .write_all(response(id, false, message).as_bytes())?;
+        self.out.flush()
+    }
+}

@@ -1,0 +1,477 @@
+//! GTP as GUIs use it, `play --gtp` run as a process: `lz-analyze` / `kata-analyze` left running
+//! while the next command is sent, every output line checked against the grammar Leela Zero and
+//! KataGo define (and Lizzie and Sabaki parse): legal vertices, a pv that starts with its move and
+//! plays legally, win rates and priors in range, visits best first and growing. Then handicap
+//! stones against the GTP specification's table, `kgs-time_settings`, `printsgf`, and a search
+//! player passing to win once the opponent has passed.
+
+mod support;
+
+use std::io::{BufRead, BufReader, Write};
+use std::process::{Child, ChildStdin, Command, Stdio};
+use std::sync::mpsc::{Receiver, channel};
+use std::time::Duration;
+
+use rzero_engine::Game;
+use rzero_games::go::{Go, GoConfig};
+
+/// Longest wait for one output line.
+const LINE_TIMEOUT: Duration = Duration::from_secs(60);
+
+/// `play --gtp` with its input open, so commands can be sent while it is answering.
+struct Session {
+    child: Child,
+    stdin: ChildStdin,
+    lines: Receiver<String>,
+}
+
+impl Session {
+    fn start(args: &[&str]) -> Session {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_play"))
+            .arg("--gtp")
+            .args(args)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let stdin = child.stdin.take().unwrap();
+        let stdout = BufReader::new(child.stdout.take().unwrap());
+        let (send, lines) = channel();
+        std::thread::spawn(move || {
+            for line in stdout.lines() {
+                let Ok(line) = line else { break };
+                if send.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        Session {
+            child,
+            stdin,
+            lines,
+        }
+    }
+
+    fn send(&mut self, command: &str) {
+        writeln!(self.stdin, "{command}").unwrap();
+        self.stdin.flush().unwrap();
+    }
+
+    fn line(&self) -> String {
+        self.lines
+            .recv_timeout(LINE_TIMEOUT)
+            .expect("an output line in time")
+    }
+
+    /// The lines of one whole response (up to the blank line ending it).
+    fn response(&self) -> Vec<String> {
+        let mut lines = Vec::new();
+        loop {
+            match self.line() {
+                line if line.is_empty() => return lines,
+                line => lines.push(line),
+            }
+        }
+    }
+
+    /// Sends `command` and returns its whole response.
+    fn ask(&mut self, command: &str) -> Vec<String> {
+        self.send(command);
+        self.response()
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+/// One `info` entry as read back.
+#[derive(Debug)]
+struct Info {
+    vertex: String,
+    visits: u64,
+    /// The win rate in [0, 1].
+    winrate: f64,
+    /// The prior in [0, 1].
+    prior: f64,
+    order: usize,
+    pv: Vec<String>,
+}
+
+/// Parses one analysis line against the grammar: `info move V visits N winrate W prior P
+/// order K pv V...` repeated (Leela Zero: W and P integers in 0..=10000), KataGo's with
+/// `utility U` after visits (floats in [-1, 1] and [0, 1], winrate = (utility + 1) / 2).
+fn parse_line(line: &str, kata: bool) -> Vec<Info> {
+    let mut entries = Vec::new();
+    let words: Vec<&str> = line.split(' ').collect();
+    assert!(!words.contains(&""), "doubled or trailing space: {line:?}");
+    let mut rest = &words[..];
+    while !rest.is_empty() {
+        let (info, tail) = parse_entry(rest, kata, line);
+        entries.push(info);
+        rest = tail;
+    }
+    assert!(!entries.is_empty(), "{line:?}");
+    entries
+}
+
+fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [&'a str]) {
+    let keys: &[&str] = if kata {
+        &[
+            "info", "move", "visits", "utility", "winrate", "prior", "order", "pv",
+        ]
+    } else {
+        &["info", "move", "visits", "winrate", "prior", "order", "pv"]
+    };
+    let mut value = |key: &str, at: usize| -> &str {
+        assert_eq!(words.get(at).copied(), Some(key), "{line:?}");
+        words
+            .get(at + 1)
+            .copied()
+            .unwrap_or_else(|| panic!("{key} without value: {line:?}"))
+    };
+    let mut at = 1;
+    let vertex = value("move", at).to_string();
+    at += 2;
+    let visits: u64 = value("visits", at).parse().expect("integer visits");
+    at += 2;
+    let utility: Option<f64> = kata.then(|| {
+        let u = value("utility", at).parse().expect("float utility");
+        at += 2;
+        u
+    });
+    let (winrate, prior) = (value("winrate", at), value("prior", at + 2));
+    at += 4;
+    let (winrate, prior) = if kata {
+        (
+            winrate.parse().expect("float"),
+            prior.parse().expect("float"),
+        )
+    } else {
+        let w: u32 = winrate.parse().expect("integer winrate");
+        let p: u32 = prior.parse().expect("integer prior");
+        assert!(w <= 10_000 && p <= 10_000, "{line:?}");
+        (f64::from(w) / 1e4, f64::from(p) / 1e4)
+    };
+    assert!(
+        (0.0..=1.0).contains(&winrate) && (0.0..=1.0).contains(&prior),
+        "{line:?}"
+    );
+    if let Some(u) = utility {
+        assert!((-1.0..=1.0).contains(&u), "{line:?}");
+        assert!((winrate - (u + 1.0) / 2.0).abs() < 1e-5, "{line:?}");
+    }
+    let order: usize = value("order", at).parse().expect("integer order");
+    at += 2;
+    assert_eq!(words[0], keys[0]);
+    assert_eq!(words.get(at).copied(), Some("pv"), "{line:?}");
+    let end = words[at + 1..]
+        .iter()
+        .position(|&w| w == "info")
+        .map_or(words.len(), |p| at + 1 + p);
+    let pv: Vec<String> = words[at + 1..end].iter().map(|w| w.to_string()).collect();
+    let info = Info {
+        vertex,
+        visits,
+        winrate,
+        prior,
+        order,
+        pv,
+    };
+    (info, &words[end..])
+}
+
+/// Checks one line's moves in `game`: orders 0, 1, ..., visits best first, legal vertices, each
+/// pv starting with its move and playable; returns the visits' sum.
+fn check_moves(game: &Go, entries: &[Info]) -> u64 {
+    let mut seen = Vec::new();
+    for (i, info) in entries.iter().enumerate() {
+        assert_eq!(info.order, i);
+        if i > 0 {
+            assert!(info.visits <= entries[i - 1].visits, "{entries:?}");
+        }
+        assert!(!seen.contains(&info.vertex), "{} twice", info.vertex);
+        seen.push(info.vertex.clone());
+        assert_eq!(info.pv.first(), Some(&info.vertex), "{info:?}");
+        let mut position = game.clone();
+        for vertex in &info.pv {
+            let action = position.parse_action(vertex).expect("a vertex");
+            assert!(position.is_legal(action), "{vertex} illegal in {info:?}");
+            position.play(action);
+        }
+    }
+    entries.iter().map(|e| e.visits).sum()
+}
+
+fn go9() -> Go {
+    Go::try_new(GoConfig::with_size(9)).unwrap()
+}
+
+/// Reads analysis lines of `session` until `count` are in; each is parsed and checked.
+fn analysis_lines(session: &Session, game: &Go, count: usize, kata: bool) -> Vec<u64> {
+    (0..count)
+        .map(|_| check_moves(game, &parse_line(&session.line(), kata)))
+        .collect()
+}
+
+#[test]
+fn lz_analyze_streams_until_the_next_command() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=100000"]);
+    assert_eq!(session.ask("1 play b E5"), ["=1 "]);
+    let mut game = go9();
+    game.play(game.parse_action("E5").unwrap());
+    session.send("2 lz-analyze 10");
+    assert_eq!(session.line(), "=2");
+    let sums = analysis_lines(&session, &game, 5, false);
+    // The tree only grows while the analysis runs.
+    assert!(sums.windows(2).all(|w| w[0] <= w[1]), "{sums:?}");
+    assert!(sums[4] > 0);
+    session.send("3 name");
+    // Lines already under way may come before the blank line that ends the analysis.
+    let rest = session.response();
+    for line in &rest {
+        check_moves(&game, &parse_line(line, false));
+    }
+    assert_eq!(session.response(), ["=3 rzero"]);
+    // The game is as it was: white to move, E5 taken.
+    assert_eq!(session.ask("4 play w E5"), ["?4 illegal move"]);
+    assert_eq!(session.ask("5 play w D4"), ["=5 "]);
+}
+
+#[test]
+fn kata_analyze_uses_floats_and_can_analyse_for_the_other_side() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=100000"]);
+    // Black is to move; analysing for white reads as a black pass first.
+    session.send("kata-analyze w interval 5 ownership true minmoves 3 maxmoves 4");
+    assert_eq!(session.line(), "=");
+    let mut game = go9();
+    game.play(game.pass_action());
+    for _ in 0..4 {
+        let entries = parse_line(&session.line(), true);
+        assert!((3..=4).contains(&entries.len()), "{entries:?}");
+        check_moves(&game, &entries);
+    }
+    session.send("known_command kata-analyze");
+    session.response();
+    assert_eq!(session.response(), ["= true"]);
+    // Nothing was played: black is still to move, with an empty board.
+    assert_eq!(session.ask("genmove b").len(), 1);
+}
+
+#[test]
+fn genmove_analyze_reports_then_plays() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=3000"]);
+    session.send("7 lz-genmove_analyze b 1");
+    assert_eq!(session.line(), "=7");
+    let game = go9();
+    let mut lines = 0;
+    let played = loop {
+        let line = session.line();
+        if let Some(vertex) = line.strip_prefix("play ") {
+            break vertex.to_string();
+        }
+        // The search of one move: at most its 3000 simulations.
+        assert!(check_moves(&game, &parse_line(&line, false)) <= 3000);
+        lines += 1;
+    };
+    assert!(lines > 0, "a 3000-simulation search outlasts 10 ms");
+    assert_eq!(session.line(), "");
+    let action = game.parse_action(&played).unwrap();
+    assert!(game.is_legal(action));
+    // Exactly the one move was played.
+    assert_eq!(session.ask("undo"), ["= "]);
+    assert_eq!(session.ask("undo"), ["? cannot undo"]);
+    // White's move with black to move: a black pass, then white's move.
+    session.send("kata-genmove_analyze w 1");
+    assert_eq!(session.line(), "=");
+    loop {
+        let line = session.line();
+        if line.starts_with("play ") {
+            break;
+        }
+        parse_line(&line, true);
+    }
+    assert_eq!(session.line(), "");
+    assert_eq!(session.ask("undo"), ["= "]);
+    assert_eq!(session.ask("undo"), ["? cannot undo"]);
+}
+
+#[test]
+fn analysis_refuses_what_it_cannot_do() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=200"]);
+    assert_eq!(session.ask("1 lz-genmove_analyze 10"), ["?1 invalid color"]);
+    assert_eq!(
+        session.ask("2 lz-analyze b 10 avoid b D4 1"),
+        ["?2 avoid is not supported"]
+    );
+    assert_eq!(session.ask("3 lz-analyze 10 maxmoves"), ["?3 syntax error"]);
+    assert_eq!(
+        session.ask("4 kata-analyze 10 ownership maybe"),
+        ["?4 syntax error"]
+    );
+    assert_eq!(
+        session.ask("5 lz-analyze 10 frobnicate 1"),
+        ["?5 syntax error"]
+    );
+    let commands = session.ask("list_commands");
+    for name in ["lz-analyze", "kata-analyze", "analyze", "genmove_analyze"] {
+        assert!(commands.iter().any(|c| c == name), "{commands:?}");
+    }
+    let mut random = Session::start(&["--game", "go", "--player", "random"]);
+    assert_eq!(
+        random.ask("6 analyze b 10"),
+        ["?6 the player has no search to analyse"]
+    );
+    // genmove_analyze still plays, without info lines.
+    let reply = random.ask("7 genmove_analyze b 10");
+    assert_eq!(reply.len(), 2);
+    assert_eq!(reply[0], "=7");
+    assert!(reply[1].starts_with("play "), "{reply:?}");
+}
+
+/// Tic-tac-toe's root is soon proven (a draw): the search stops, and the analysis waits for the
+/// next command instead of spinning.
+#[test]
+fn a_proven_root_waits_for_the_next_command() {
+    let mut session = Session::start(&["--game", "tictactoe", "--player", "mcts:sims=100000"]);
+    session.send("1 lz-analyze 1");
+    assert_eq!(session.line(), "=1");
+    std::thread::sleep(Duration::from_secs(3));
+    session.send("2 name");
+    let lines = session.response();
+    assert!(!lines.is_empty());
+    // Once proven, the lines stop: far fewer than one a centisecond for 3 s.
+    assert!(lines.len() < 150, "{} lines", lines.len());
+    assert_eq!(session.response(), ["=2 rzero"]);
+}
+
+#[test]
+fn handicap_stones_follow_the_specification() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=50"]);
+    assert_eq!(session.ask("1 fixed_handicap 3"), ["=1 C3 G7 C7"]);
+    // The stones are black's, white is to move, and the board is no longer empty.
+    assert_eq!(session.ask("play w G7"), ["? illegal move"]);
+    assert_eq!(session.ask("fixed_handicap 2"), ["? board not empty"]);
+    let sgf = session.ask("printsgf");
+    assert!(sgf[0].ends_with(";B[cg];W[];B[gc];W[];B[cc])"), "{sgf:?}");
+    // One undo per stone (the pass between goes with it) empties the board.
+    for _ in 0..3 {
+        assert_eq!(session.ask("undo"), ["= "]);
+    }
+    assert_eq!(session.ask("undo"), ["? cannot undo"]);
+    assert_eq!(
+        session.ask("fixed_handicap 10"),
+        ["? invalid number of stones"]
+    );
+    assert_eq!(
+        session.ask("fixed_handicap 1"),
+        ["? invalid number of stones"]
+    );
+    // The engine may place fewer than asked for: all nine points.
+    let free = session.ask("place_free_handicap 12");
+    assert_eq!(free, ["= C3 G7 C7 G3 C5 G5 E3 E7 E5"]);
+    session.ask("clear_board");
+    // A repeated vertex fails the whole list: nothing stays on the board.
+    assert_eq!(
+        session.ask("set_free_handicap A1 B2 A1"),
+        ["? illegal move: A1"]
+    );
+    assert_eq!(session.ask("set_free_handicap A1 J9"), ["= "]);
+    assert_eq!(session.ask("play w A1"), ["? illegal move"]);
+    assert_eq!(session.ask("boardsize 8"), ["= "]);
+    assert_eq!(
+        session.ask("fixed_handicap 5"),
+        ["? invalid number of stones"]
+    );
+    assert_eq!(session.ask("fixed_handicap 4"), ["= C3 F6 C6 F3"]);
+    let mut tictactoe = Session::start(&["--game", "tictactoe", "--player", "random"]);
+    assert_eq!(tictactoe.ask("known_command fixed_handicap"), ["= false"]);
+    assert_eq!(tictactoe.ask("printsgf"), ["? unknown command"]);
+}
+
+#[test]
+fn kgs_time_settings_gogui_menu_and_sgf_files() {
+    let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=50"]);
+    for ok in [
+        "kgs-time_settings none",
+        "kgs-time_settings absolute 60",
+        "kgs-time_settings byoyomi 30 5 3",
+        "kgs-time_settings canadian 30 60 10",
+    ] {
+        assert_eq!(session.ask(ok), ["= "], "{ok}");
+    }
+    for bad in [
+        "kgs-time_settings",
+        "kgs-time_settings absolute",
+        "kgs-time_settings byoyomi 30 5 x",
+        "kgs-time_settings fischer 30 5",
+        "kgs-time_settings canadian -1 60 10",
+    ] {
+        assert_eq!(session.ask(bad), ["? syntax error"], "{bad}");
+    }
+    let menu = session.ask("gogui-analyze_commands");
+    assert_eq!(menu[0], "= string/Show board/showboard");
+    assert!(menu.contains(&"string/Game as SGF/printsgf".to_string()));
+    for command in ["play b E5", "play w C3", "play b pass"] {
+        session.ask(command);
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("game.sgf");
+    let file = file.to_str().unwrap();
+    assert_eq!(session.ask(&format!("printsgf {file}")), ["= "]);
+    let written = std::fs::read_to_string(file).unwrap();
+    let answered = session.ask("printsgf");
+    assert_eq!(
+        format!("= {}\n", written.trim_end()),
+        format!("{}\n", answered[0])
+    );
+    assert!(written.starts_with("(;FF[4]GM[1]SZ[9]KM[7.5]"), "{written}");
+    assert!(written.contains("RE[?]"), "{written}");
+    assert!(
+        written.trim_end().ends_with(";B[ee];W[cg];B[])"),
+        "{written}"
+    );
+    let missing = format!("printsgf {}/no/such/dir/x.sgf", dir.path().display());
+    assert!(session.ask(&missing)[0].starts_with("? cannot write"));
+}
+
+/// Tromp-Taylor area scoring on 5x5: a lone black stone owns the whole empty board. After white's
+/// pass, black passes where that wins (komi 0.5: B+24.5) and plays on where it loses (komi 30.5).
+#[test]
+fn a_search_player_passes_to_win_after_the_opponents_pass() {
+    for player in ["mcts:sims=30", "mcts:sims=30,seed=3"] {
+        let mut session = Session::start(&["--game", "go", "--size", "5", "--player", player]);
+        for command in ["komi 0.5", "play b C3", "play w pass"] {
+            assert_eq!(session.ask(command), ["= "], "{command}");
+        }
+        assert_eq!(session.ask("genmove b"), ["= pass"]);
+        assert_eq!(session.ask("final_score"), ["= B+24.5"]);
+        for command in ["clear_board", "komi 30.5", "play b C3", "play w pass"] {
+            assert_eq!(session.ask(command), ["= "], "{command}");
+        }
+        let reply = session.ask("genmove b");
+        assert_ne!(reply, ["= pass"], "passing loses by 5.5");
+    }
+}
+
+/// With komi 100.5 on 5x5 black cannot win: with `resign=0.1` it resigns on its third move below
+/// that win rate, and never without the option.
+#[test]
+fn resign_threshold_resigns_after_three_hopeless_moves() {
+    for (player, resigns) in [("mcts:sims=40,resign=0.1", true), ("mcts:sims=40", false)] {
+        let mut session = Session::start(&["--game", "go", "--size", "5", "--player", player]);
+        assert_eq!(session.ask("komi 100.5"), ["= "]);
+        let mut replies = Vec::new();
+        for _ in 0..3 {
+            replies.push(session.ask("genmove b").join(""));
+            session.ask("play w pass");
+        }
+        let resigned: Vec<bool> = replies.iter().map(|r| r == "= resign").collect();
+        let want = [false, false, resigns];
+        assert_eq!(resigned, want, "{player}: {replies:?}");
+    }
+}
