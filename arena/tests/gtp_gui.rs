@@ -225,7 +225,7 @@ fn lz_analyze_streams_until_the_next_command() {
     let mut game = go9();
     game.play(game.parse_action("E5").unwrap());
     session.send("2 lz-analyze 10");
-    assert_eq!(session.line(), "=2");
+    assert_eq!(session.line(), "=2 ");
     let sums = analysis_lines(&session, &game, 5, false);
     // The tree only grows while the analysis runs.
     assert!(sums.windows(2).all(|w| w[0] <= w[1]), "{sums:?}");
@@ -247,7 +247,7 @@ fn kata_analyze_uses_floats_and_can_analyse_for_the_other_side() {
     let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=100000"]);
     // Black is to move; analysing for white reads as a black pass first.
     session.send("kata-analyze w interval 5 ownership true minmoves 3 maxmoves 4");
-    assert_eq!(session.line(), "=");
+    assert_eq!(session.line(), "= ");
     let mut game = go9();
     game.play(game.pass_action());
     for _ in 0..4 {
@@ -266,7 +266,7 @@ fn kata_analyze_uses_floats_and_can_analyse_for_the_other_side() {
 fn genmove_analyze_reports_then_plays() {
     let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=3000"]);
     session.send("7 lz-genmove_analyze b 1");
-    assert_eq!(session.line(), "=7");
+    assert_eq!(session.line(), "=7 ");
     let game = go9();
     let mut lines = 0;
     let played = loop {
@@ -287,7 +287,7 @@ fn genmove_analyze_reports_then_plays() {
     assert_eq!(session.ask("undo"), ["? cannot undo"]);
     // White's move with black to move: a black pass, then white's move.
     session.send("kata-genmove_analyze w 1");
-    assert_eq!(session.line(), "=");
+    assert_eq!(session.line(), "= ");
     loop {
         let line = session.line();
         if line.starts_with("play ") {
@@ -329,7 +329,7 @@ fn analysis_refuses_what_it_cannot_do() {
     // genmove_analyze still plays, without info lines.
     let reply = random.ask("7 genmove_analyze b 10");
     assert_eq!(reply.len(), 2);
-    assert_eq!(reply[0], "=7");
+    assert_eq!(reply[0], "=7 ");
     assert!(reply[1].starts_with("play "), "{reply:?}");
 }
 
@@ -339,7 +339,7 @@ fn analysis_refuses_what_it_cannot_do() {
 fn a_proven_root_waits_for_the_next_command() {
     let mut session = Session::start(&["--game", "tictactoe", "--player", "mcts:sims=100000"]);
     session.send("1 lz-analyze 1");
-    assert_eq!(session.line(), "=1");
+    assert_eq!(session.line(), "=1 ");
     std::thread::sleep(Duration::from_secs(3));
     session.send("2 name");
     let lines = session.response();

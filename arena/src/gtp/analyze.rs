@@ -235,7 +235,7 @@ impl<'a, W: Write> Stream<'a, W> {
     fn start(&mut self) {
         if !self.started {
             self.started = true;
-            let header = format!("={}\n", self.id.as_deref().unwrap_or(""));
+            let header = format!("={} \n", self.id.as_deref().unwrap_or(""));
             self.write_raw(&header);
         }
     }
