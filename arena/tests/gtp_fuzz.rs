@@ -247,7 +247,7 @@ proptest! {
         std::fs::write(&path, &bytes).unwrap();
         let command = ["cat".to_string(), path.display().to_string()];
         if let Err(e) = GtpPlayer::start("fake", &command, None) {
-            prop_assert!(!e.contains('\n'), "{}", e);
+            prop_assert!(!e.to_string().contains('\n'), "{}", e);
         }
     }
 }

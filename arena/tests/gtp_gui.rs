@@ -94,8 +94,6 @@ impl Drop for Session {
 struct Info {
     vertex: String,
     visits: u64,
-    /// The win rate in [0, 1].
-    winrate: f64,
     /// The prior in [0, 1].
     prior: f64,
     order: usize,
@@ -127,7 +125,7 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
     } else {
         &["info", "move", "visits", "winrate", "prior", "order", "pv"]
     };
-    let mut value = |key: &str, at: usize| -> &str {
+    let value = |key: &str, at: usize| -> &str {
         assert_eq!(words.get(at).copied(), Some(key), "{line:?}");
         words
             .get(at + 1)
@@ -177,7 +175,6 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
     let info = Info {
         vertex,
         visits,
-        winrate,
         prior,
         order,
         pv,
@@ -186,7 +183,7 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
 }
 
 /// Checks one line's moves in `game`: orders 0, 1, ..., visits best first, legal vertices, each
-/// pv starting with its move and playable; returns the visits' sum.
+/// pv starting with its move and playable, priors summing to at most 1; returns the visits' sum.
 fn check_moves(game: &Go, entries: &[Info]) -> u64 {
     let mut seen = Vec::new();
     for (i, info) in entries.iter().enumerate() {
@@ -204,6 +201,9 @@ fn check_moves(game: &Go, entries: &[Info]) -> u64 {
             position.play(action);
         }
     }
+    // Priors of distinct moves, each rounded: they sum to at most 1.
+    let priors: f64 = entries.iter().map(|e| e.prior).sum();
+    assert!(priors <= 1.0 + 1e-3 * entries.len() as f64, "{entries:?}");
     entries.iter().map(|e| e.visits).sum()
 }
 
@@ -245,10 +245,16 @@ fn lz_analyze_streams_until_the_next_command() {
 #[test]
 fn kata_analyze_uses_floats_and_can_analyse_for_the_other_side() {
     let mut session = Session::start(&["--game", "go", "--player", "mcts:sims=100000"]);
-    // Black is to move; analysing for white reads as a black pass first.
+    // Black is to move; analysing for white reads as a black pass first. With komi -0.5 white
+    // cannot simply pass to win, so the root is not proven at once and the search goes on.
+    assert_eq!(session.ask("komi -0.5"), ["= "]);
     session.send("kata-analyze w interval 5 ownership true minmoves 3 maxmoves 4");
     assert_eq!(session.line(), "= ");
-    let mut game = go9();
+    let mut game = Go::try_new(GoConfig {
+        komi: -0.5,
+        ..GoConfig::with_size(9)
+    })
+    .unwrap();
     game.play(game.pass_action());
     for _ in 0..4 {
         let entries = parse_line(&session.line(), true);
@@ -258,8 +264,8 @@ fn kata_analyze_uses_floats_and_can_analyse_for_the_other_side() {
     session.send("known_command kata-analyze");
     session.response();
     assert_eq!(session.response(), ["= true"]);
-    // Nothing was played: black is still to move, with an empty board.
-    assert_eq!(session.ask("genmove b").len(), 1);
+    // Nothing was played, not even the pass analysed after.
+    assert_eq!(session.ask("undo"), ["? cannot undo"]);
 }
 
 #[test]

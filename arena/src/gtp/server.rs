@@ -20,7 +20,7 @@ use crate::games::ArenaGame;
 use crate::players::{Contestant, Turn};
 
 /// The commands every game answers (those of [`GO_COMMANDS`] Go only).
-const COMMANDS: [&str; 23] = [
+const COMMANDS: [&str; 22] = [
     "protocol_version",
     "name",
     "version",
