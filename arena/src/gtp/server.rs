@@ -116,6 +116,9 @@ struct Server<G: ArenaGame> {
 /// What a command handler returns: the response text, or the failure message.
 type Answer = Result<String, String>;
 
+/// What sees a player's search after each batch, and says whether it goes on.
+type Watch<'a, G> = &'a mut dyn FnMut(&Search<G>) -> bool;
+
 /// Answers GTP commands from `input` (read on a thread of its own) on `output` until `quit` or
 /// the end of the input.
 pub fn serve<G: ArenaGame>(
@@ -317,11 +320,7 @@ impl<G: ArenaGame> Server<G> {
     }
 
     /// `genmove`, with the player's search watched by `watch` where it has one.
-    fn generate(
-        &mut self,
-        color: Option<&str>,
-        watch: Option<&mut dyn FnMut(&Search<G>) -> bool>,
-    ) -> Answer {
+    fn generate(&mut self, color: Option<&str>, watch: Option<Watch<'_, G>>) -> Answer {
         let player = color.and_then(parse_color).ok_or("invalid color")?;
         if let Some((pass, _)) = self.pass_for(player)? {
             self.apply(pass, true)?;
