@@ -7,7 +7,7 @@
 use rzero_engine::Game;
 use rzero_engine::bot::{Bot, MinimaxBot};
 use rzero_games::connect4::Connect4;
-use rzero_games::go::{Go, GoConfig, GoConfigError};
+use rzero_games::go::{Go, GoConfig, GoConfigError, PLAYOUTS};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_games::{GameKind, UnknownGame};
 
@@ -83,9 +83,26 @@ pub trait ArenaGame: Game {
         None
     }
 
-    /// The score as GTP `final_score` gives it (`B+3.5`), for games that are scored.
-    fn final_score(&self) -> Option<String> {
+    /// The rules' count of the position (`B+3.5`: Go's Tromp-Taylor area with komi, every
+    /// stone alive), for games that are scored.
+    fn rules_score(&self) -> Option<String> {
         None
+    }
+
+    /// The score as players count it (GTP `final_score`), dead stones taken off, and the
+    /// dead, alive and seki stones (GTP `final_status_list`), estimated by Monte Carlo
+    /// ownership seeded by `seed` (see `rzero_games::go::FinalStatus`); for games that are
+    /// scored that way.
+    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
+        let _ = seed;
+        None
+    }
+
+    /// Whether the side to move should play `action` only when every other move loses (Go:
+    /// filling its own true eye); search players avoid such moves.
+    fn avoided(&self, action: rzero_engine::Action) -> bool {
+        let _ = action;
+        false
     }
 
     /// Whether a random opening may use `action` here (Go keeps passes out of openings).
@@ -163,12 +180,27 @@ impl ArenaGame for Go {
         Go::try_new(config).ok()
     }
 
-    fn final_score(&self) -> Option<String> {
+    fn rules_score(&self) -> Option<String> {
         Some(score_text(self.score()))
+    }
+
+    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
+        let status = self.estimate_end(PLAYOUTS, seed);
+        let vertices = |actions: Vec<usize>| actions.into_iter().map(|a| self.action_name(a));
+        Some(ScoredEnd {
+            score: score_text(status.score),
+            alive: vertices(status.alive(self)).collect(),
+            dead: vertices(status.dead).collect(),
+            seki: vertices(status.seki).collect(),
+        })
     }
 
     fn opening_move_ok(&self, action: rzero_engine::Action) -> bool {
         action != self.pass_action()
+    }
+
+    fn avoided(&self, action: rzero_engine::Action) -> bool {
+        self.fills_own_eye(action)
     }
 
     fn sgf(&self, record: &GameRecord) -> Option<Result<String, SgfError>> {
@@ -214,6 +246,19 @@ fn go_sgf(
         result,
         moves,
     })
+}
+
+/// A scored end of a game as players count it: the score and each stone's status (vertices).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScoredEnd {
+    /// `B+3.5`, `W+0.5` or `0`.
+    pub score: String,
+    /// Stones that live (not in seki).
+    pub alive: Vec<String>,
+    /// Stones that are dead.
+    pub dead: Vec<String>,
+    /// Stones that live in seki.
+    pub seki: Vec<String>,
 }
 
 /// `B+3.5`, `W+0.5` or `0` for a Black-minus-White score.

@@ -153,7 +153,7 @@ impl<G: ArenaGame, W: Write> Session<'_, G, W> {
         };
         let score = self
             .current()
-            .final_score()
+            .rules_score()
             .map(|s| format!(" ({s})"))
             .unwrap_or_default();
         let text = match status.value_for(self.options.human)? {

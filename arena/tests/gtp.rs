@@ -4,7 +4,7 @@
 
 mod support;
 
-use rzero_arena::formats::records::EndReason;
+use rzero_arena::formats::records::{EndReason, count_agreement};
 use rzero_arena::matches::run_match;
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig};
@@ -186,7 +186,21 @@ fn a_match_against_gnugo_on_5x5_completes() {
             text.matches(";B[").count() + text.matches(";W[").count(),
             r.moves.len()
         );
+        // Played out: counted by the rules (which decided the game), by rzero's final_score
+        // and by GNU Go's.
+        let counts = r.counts.as_ref().expect("a game played out has its counts");
+        assert!(text.contains(&format!("RE[{}]", counts.rules)), "{text}");
+        let gnugo = counts.engine.as_deref().expect("GNU Go's final_score");
+        for score in [&counts.rules, &counts.estimate, gnugo] {
+            let is_score = score == "0" || score.starts_with("B+") || score.starts_with("W+");
+            assert!(is_score, "{counts:?}");
+        }
     }
+    assert!(
+        count_agreement(&report.records)
+            .unwrap()
+            .starts_with("counts of 2 games")
+    );
 }
 
 #[test]

@@ -53,6 +53,7 @@ fn record() -> Vec<u8> {
         score_a: 1.0,
         reason: EndReason::Normal,
         seconds_per_move: Some(0.5),
+        counts: None,
     };
     serde_json::to_vec(&record).unwrap()
 }

@@ -30,6 +30,7 @@ fn record(m: &str, index: u64, a: &str, b: &str, outcome: Outcome) -> GameRecord
         score_a: outcome.score_for_a(first_mover),
         reason: EndReason::Normal,
         seconds_per_move: Some(0.5),
+        counts: None,
     }
 }
 

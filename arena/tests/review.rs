@@ -27,6 +27,7 @@ fn record(game: &str, opening: usize, moves: &[&str], outcome: Outcome) -> GameR
         score_a: outcome.score_for_a(Side::A),
         reason: EndReason::Normal,
         seconds_per_move: None,
+        counts: None,
     }
 }
 

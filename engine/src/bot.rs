@@ -110,6 +110,13 @@ impl<G: Game> Bot<G> for RandomBot {
     }
 }
 
+/// Moves a player makes only when every other loses (Go: filling its own true eye), for the
+/// side to move in the position given.
+pub type Avoid<G> = fn(&G, Action) -> bool;
+
+/// The search value (Q) at or below which a move counts as lost: a 5% win rate.
+pub const LOST_Q: f32 = -0.9;
+
 /// Tree search with any evaluator, reusing its tree across moves it is told about.
 #[derive(Debug)]
 pub struct MctsBot<G: Game, E> {
@@ -118,6 +125,7 @@ pub struct MctsBot<G: Game, E> {
     evaluator: E,
     search: Option<Search<G>>,
     last: Option<SearchResult>,
+    avoid: Option<Avoid<G>>,
 }
 
 impl<G: Game, E: Evaluator<G>> MctsBot<G, E> {
@@ -134,7 +142,15 @@ impl<G: Game, E: Evaluator<G>> MctsBot<G, E> {
             evaluator,
             search: None,
             last: None,
+            avoid: None,
         })
+    }
+
+    /// The bot, playing a move `avoid` names only when the search finds every other visited
+    /// move lost (Q at most [`LOST_Q`]) and that one not.
+    pub fn avoiding(mut self, avoid: Avoid<G>) -> Self {
+        self.avoid = Some(avoid);
+        self
     }
 
     /// The search configuration.
@@ -224,15 +240,36 @@ impl<G: Game, E: Evaluator<G> + Send> MctsBot<G, E> {
         // A search ended early would otherwise be resumed, not begun, by the next one.
         search.restart();
         let result = result?;
-        let decision = Decision {
+        let mut decision = Decision {
             action: result.action,
             value: Some(result.value),
             top: result.top(),
             pv: result.pv.clone(),
         };
+        if let Some(action) = self.avoid.and_then(|avoid| instead(game, &result, avoid)) {
+            decision.action = action;
+            decision.pv = vec![action];
+        }
         self.last = Some(result);
         Ok(decision)
     }
+}
+
+/// The move to play instead of the search's choice when `avoid` names that: the most visited
+/// move it does not name (ties by Q), unless that one is lost and the choice is not. `None` to
+/// keep the choice.
+fn instead<G: Game>(game: &G, result: &SearchResult, avoid: Avoid<G>) -> Option<Action> {
+    let chosen = result.action;
+    if !avoid(game, chosen) {
+        return None;
+    }
+    let best = (0..result.visits.len())
+        .filter(|&a| result.visits[a] > 0 && a != chosen && !avoid(game, a))
+        .max_by(|&a, &b| {
+            (result.visits[a].cmp(&result.visits[b])).then(result.q[a].total_cmp(&result.q[b]))
+        })?;
+    let lost = |a: Action| result.q[a] <= LOST_Q;
+    (!lost(best) || lost(chosen)).then_some(best)
 }
 
 /// The perfect player of a small game: plays an optimal move, uniformly at random among them
@@ -324,5 +361,36 @@ mod tests {
         let over = Nim::new(NimConfig { pile: 0 });
         assert_eq!(Bot::choose(&mut mcts, &over), Err(BotError::GameOver));
         assert_eq!(Bot::choose(&mut random, &over), Err(BotError::GameOver));
+    }
+
+    /// Nim's "take one stone", as a move to avoid.
+    fn take_one(_: &Nim, action: Action) -> bool {
+        action == 0
+    }
+
+    #[test]
+    fn an_avoided_move_is_played_only_when_every_other_loses() {
+        // From 5 only taking one wins (4 left): played although avoided.
+        let five = Nim::new(NimConfig { pile: 5 });
+        for seed in 0..5 {
+            let mut bot = MctsBot::uct(2_000, seed).unwrap().avoiding(take_one);
+            assert_eq!(
+                Bot::choose(&mut bot, &five).unwrap().action,
+                0,
+                "seed {seed}"
+            );
+        }
+        // From 8 every move loses: then never the avoided one, where the plain search picks it.
+        let eight = Nim::new(NimConfig { pile: 8 });
+        let mut plain_picks_it = false;
+        for seed in 0..20 {
+            let mut bot = MctsBot::uct(2_000, seed).unwrap().avoiding(take_one);
+            let decision = Bot::choose(&mut bot, &eight).unwrap();
+            assert_ne!(decision.action, 0, "seed {seed}");
+            assert_eq!(decision.pv[0], decision.action);
+            let mut plain = MctsBot::uct(2_000, seed).unwrap();
+            plain_picks_it |= Bot::choose(&mut plain, &eight).unwrap().action == 0;
+        }
+        assert!(plain_picks_it, "some seed's plain search takes one from 8");
     }
 }

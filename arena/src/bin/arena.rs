@@ -21,7 +21,7 @@ use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
 use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
 use rzero_arena::cli::{fail, parse_or_exit};
 use rzero_arena::formats::ratings::ratings_table;
-use rzero_arena::formats::records::{GameRecord, read_merged};
+use rzero_arena::formats::records::{GameRecord, count_agreement, read_merged};
 use rzero_arena::games::ArenaGame;
 use rzero_arena::games::GameChoice;
 use rzero_arena::matches::schedule::{Format, pairings};
@@ -221,6 +221,9 @@ fn play(args: MatchArgs) -> Result<(), String> {
     }
     if let Some(sprt) = &report.sprt {
         println!("{}", sprt.line());
+    }
+    if let Some(agreement) = count_agreement(&report.records) {
+        println!("{agreement}");
     }
     Ok(())
 }

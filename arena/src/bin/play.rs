@@ -12,7 +12,7 @@ use std::time::Duration;
 use clap::{Parser, ValueEnum};
 use rzero_arena::cli::{fail, parse_or_exit};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
-use rzero_arena::gtp::server::serve;
+use rzero_arena::gtp::server::{ServeOptions, serve};
 use rzero_arena::models::{default_player, strongest};
 use rzero_arena::players::build;
 use rzero_arena::players::network::resolve_checkpoint;
@@ -50,6 +50,9 @@ struct Cli {
     /// Speak GTP v2 on stdin/stdout instead of the terminal game.
     #[arg(long)]
     gtp: bool,
+    /// Under --gtp, search on the opponent's time (until its move arrives).
+    #[arg(long, requires = "gtp")]
+    ponder: bool,
     /// Base seed of the engine's games.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -61,6 +64,7 @@ struct Play {
     /// The line naming the opponent.
     opponent: String,
     gtp: bool,
+    ponder: bool,
     human: Player,
     seed: u64,
 }
@@ -74,7 +78,11 @@ impl GameTask for Play {
         let done = if self.gtp {
             eprintln!("{}", self.opponent);
             let input = io::BufReader::new(io::stdin());
-            serve(start, engine, self.seed, input, stdout.lock())
+            let options = ServeOptions {
+                seed: self.seed,
+                ponder: self.ponder,
+            };
+            serve(start, engine, options, input, stdout.lock())
         } else {
             println!("{}", self.opponent);
             let options = SessionOptions {
@@ -110,6 +118,7 @@ fn run(cli: Cli) -> Result<(), String> {
         spec,
         opponent,
         gtp: cli.gtp,
+        ponder: cli.ponder,
         human,
         seed: cli.seed,
     })

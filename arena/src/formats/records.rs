@@ -109,6 +109,50 @@ pub struct GameRecord {
     pub reason: EndReason,
     /// Thinking time per move given to each player, if the match was timed.
     pub seconds_per_move: Option<f64>,
+    /// How the end position counts, for a Go game played out (absent elsewhere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub counts: Option<Counts>,
+}
+
+/// How the end of a Go game played out counts, by the rules and as players count it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Counts {
+    /// The rules' count, which decided the game: Tromp-Taylor area with komi, every stone on
+    /// the board alive (`B+3.5`).
+    pub rules: String,
+    /// rzero's `final_score`: the area once the stones Monte Carlo ownership finds dead are
+    /// taken off.
+    pub estimate: String,
+    /// The external GTP engine's own `final_score` (GNU Go's), where one played and gave it.
+    pub engine: Option<String>,
+}
+
+/// How the counts of `records` agree: of the games with an engine's count, how many it gives
+/// exactly as the rules' count and as rzero's `final_score`, and how many with the same winner.
+/// `None` when no game has an engine's count.
+pub fn count_agreement(records: &[GameRecord]) -> Option<String> {
+    let counted: Vec<(&Counts, &str)> = records
+        .iter()
+        .filter_map(|r| r.counts.as_ref())
+        .filter_map(|c| Some((c, c.engine.as_deref()?)))
+        .collect();
+    if counted.is_empty() {
+        return None;
+    }
+    let winner = |score: &str| score.chars().next().filter(|&c| c == 'B' || c == 'W');
+    let agree = |pick: fn(&Counts) -> &str| {
+        let same = counted.iter().filter(|(c, e)| pick(c) == *e).count();
+        let winners = counted.iter().filter(|(c, e)| winner(pick(c)) == winner(e));
+        (same, winners.count())
+    };
+    let (rules, rules_winner) = agree(|c| &c.rules);
+    let (estimate, estimate_winner) = agree(|c| &c.estimate);
+    Some(format!(
+        "counts of {} games played out: the engine's final_score equals the rules' count in \
+         {rules} (the same winner in {rules_winner}) and rzero's final_score in {estimate} \
+         (the same winner in {estimate_winner})",
+        counted.len()
+    ))
 }
 
 /// What [`read_all`] or [`read_merged`] found.

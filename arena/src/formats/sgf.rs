@@ -26,7 +26,7 @@ pub struct GoGame<'a> {
     pub moves: &'a [String],
 }
 
-/// Why a game could not be written.
+/// Why a game could not be written or read.
 #[derive(Clone, Debug, thiserror::Error, PartialEq)]
 pub enum SgfError {
     /// Board size outside 1 to 25.
@@ -45,6 +45,24 @@ pub enum SgfError {
         /// Board size.
         size: usize,
     },
+    /// The text is not SGF (or not a Go game).
+    #[error("not an SGF Go record: {0}")]
+    Parse(String),
+    /// The collection holds no game.
+    #[error("the file holds no game")]
+    NoGame,
+    /// A board of two sizes.
+    #[error("the board {0}x{1} is not square")]
+    NotSquare(u8, u8),
+    /// A point beyond the board.
+    #[error("point {0} is off the {1}x{1} board")]
+    OffBoard(String, usize),
+    /// A stone or size property whose value does not parse.
+    #[error("malformed property {0}")]
+    BadProperty(String),
+    /// Something the reader does not take.
+    #[error("{0} is not supported")]
+    Unsupported(&'static str),
 }
 
 /// Writes `game` as one line of SGF.

@@ -187,8 +187,6 @@ pub struct Stream<'a, W: Write> {
     request: &'a Request,
     started: bool,
     last: Instant,
-    /// Searches watched (batches seen), so the caller can tell a search that did nothing.
-    pub batches: u64,
     error: Option<io::Error>,
 }
 
@@ -201,14 +199,12 @@ impl<'a, W: Write> Stream<'a, W> {
             request,
             started: false,
             last: Instant::now(),
-            batches: 0,
             error: None,
         }
     }
 
     /// After a search batch: writes the root's moves when the interval has passed.
     pub fn watch<G: Game>(&mut self, search: &Search<G>) {
-        self.batches += 1;
         if self.last.elapsed() < self.request.interval {
             return;
         }

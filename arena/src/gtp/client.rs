@@ -288,4 +288,13 @@ impl<G: ArenaGame> Contestant<G> for GtpPlayer {
     fn set_move_time(&mut self, time: Option<Duration>) {
         self.time = time.or(self.own_time);
     }
+
+    /// `final_score`, where the engine knows it (it has seen every move, the last included).
+    fn final_count(&mut self, _end: &G) -> Option<String> {
+        if !self.known.iter().any(|c| c == "final_score") {
+            return None;
+        }
+        let score = self.expect("final_score", COMMAND_TIMEOUT).ok()?;
+        Some(score.trim().to_string())
+    }
 }

@@ -7,6 +7,7 @@
 //! response, `?` where it cannot be parsed; only `quit` and the end of the input end it.
 
 use std::io::{self, BufRead, Write};
+use std::path::Path;
 use std::time::Duration;
 
 use rzero_engine::search::Search;
@@ -16,11 +17,12 @@ use super::analyze::{ANALYZE_COMMANDS, MAX_ANALYSIS_NODES, Request, Stream};
 use super::handicap;
 use super::input::Input;
 use super::protocol::{Command, color_name, parse_color, parse_command, response};
-use crate::games::ArenaGame;
+use crate::formats::sgf_read::{GoRecord, read_go};
+use crate::games::{ArenaGame, ScoredEnd};
 use crate::players::{Contestant, Turn};
 
 /// The commands every game answers (those of [`GO_COMMANDS`] Go only).
-const COMMANDS: [&str; 22] = [
+const COMMANDS: [&str; 24] = [
     "protocol_version",
     "name",
     "version",
@@ -43,21 +45,26 @@ const COMMANDS: [&str; 22] = [
     "place_free_handicap",
     "set_free_handicap",
     "printsgf",
+    "loadsgf",
+    "final_status_list",
 ];
 
 /// The commands only Go answers.
-const GO_COMMANDS: [&str; 5] = [
+const GO_COMMANDS: [&str; 7] = [
     "final_score",
+    "final_status_list",
     "fixed_handicap",
     "place_free_handicap",
     "set_free_handicap",
     "printsgf",
+    "loadsgf",
 ];
 
 /// GoGui's analysis menu: `type/label/command`, Go's entries last.
-const GOGUI_ANALYZE: [&str; 3] = [
+const GOGUI_ANALYZE: [&str; 4] = [
     "string/Show board/showboard",
     "string/Final score/final_score",
+    "plist/Dead stones/final_status_list dead",
     "string/Game as SGF/printsgf",
 ];
 
@@ -101,6 +108,17 @@ impl Clock {
     }
 }
 
+/// How the server plays.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ServeOptions {
+    /// Base seed of the player's games (mixed with the game number).
+    pub seed: u64,
+    /// Search on the opponent's time: after each move it generates, the player's search goes on
+    /// in the position the opponent faces until the next command arrives, and the tree is kept
+    /// for the next `genmove` where the opponent's move is in it.
+    pub ponder: bool,
+}
+
 /// The game being played and the player answering `genmove`.
 struct Server<G: ArenaGame> {
     start: G,
@@ -108,9 +126,11 @@ struct Server<G: ArenaGame> {
     /// The moves played, each with whether it is a pass implied by an out-of-turn move.
     moves: Vec<(Action, bool)>,
     engine: Box<dyn Contestant<G>>,
-    seed: u64,
+    options: ServeOptions,
     games: u64,
     clock: Clock,
+    /// Whether the player has just generated a move (and may ponder).
+    moved: bool,
 }
 
 /// What a command handler returns: the response text, or the failure message.
@@ -124,7 +144,7 @@ type Watch<'a, G> = &'a mut dyn FnMut(&Search<G>) -> bool;
 pub fn serve<G: ArenaGame>(
     start: G,
     engine: Box<dyn Contestant<G>>,
-    seed: u64,
+    options: ServeOptions,
     input: impl BufRead + Send + 'static,
     mut output: impl Write,
 ) -> io::Result<()> {
@@ -133,9 +153,10 @@ pub fn serve<G: ArenaGame>(
         start,
         moves: Vec::new(),
         engine,
-        seed,
+        options,
         games: 0,
         clock: Clock::default(),
+        moved: false,
     };
     server.new_game().map_err(io::Error::other)?;
     let mut input = Input::spawn(input);
@@ -145,17 +166,20 @@ pub fn serve<G: ArenaGame>(
         };
         if let Some(request) = Request::parse(&command.name, &command.args) {
             server.analyze(&command, request, &mut input, &mut output)?;
-            continue;
+        } else {
+            let answer = server.handle(&command);
+            let (ok, text) = match &answer {
+                Ok(text) => (true, text.as_str()),
+                Err(text) => (false, text.as_str()),
+            };
+            output.write_all(response(command.id.as_deref(), ok, text).as_bytes())?;
+            output.flush()?;
+            if command.name == "quit" {
+                break;
+            }
         }
-        let answer = server.handle(&command);
-        let (ok, text) = match &answer {
-            Ok(text) => (true, text.as_str()),
-            Err(text) => (false, text.as_str()),
-        };
-        output.write_all(response(command.id.as_deref(), ok, text).as_bytes())?;
-        output.flush()?;
-        if command.name == "quit" {
-            break;
+        if std::mem::take(&mut server.moved) && server.options.ponder {
+            server.ponder(&mut input);
         }
     }
     Ok(())
@@ -192,7 +216,8 @@ impl<G: ArenaGame> Server<G> {
             "genmove" => self.genmove(arg(0)),
             "undo" => self.undo(),
             "showboard" => Ok(format!("\n{}", self.current())),
-            "final_score" => Ok(self.current().final_score().unwrap_or_default()),
+            "final_score" => Ok(self.scored_end()?.score),
+            "final_status_list" => self.final_status_list(arg(0)),
             "time_settings" => self.time_settings(&c.args),
             "time_left" => self.time_left(&c.args),
             "kgs-time_settings" => self.kgs_time_settings(&c.args),
@@ -200,6 +225,7 @@ impl<G: ArenaGame> Server<G> {
             "fixed_handicap" => self.handicap(arg(0), false),
             "place_free_handicap" => self.handicap(arg(0), true),
             "set_free_handicap" => self.set_free_handicap(&c.args),
+            "loadsgf" => self.loadsgf(arg(0), arg(1)),
             _ => self.printsgf(arg(0)),
         }
     }
@@ -226,18 +252,23 @@ impl<G: ArenaGame> Server<G> {
         self.positions.push(self.start.clone());
         self.moves.clear();
         self.games += 1;
-        let seed = self.seed.wrapping_add(self.games);
+        let seed = self.options.seed.wrapping_add(self.games);
         self.engine
             .new_game(&self.start, seed)
             .map_err(|e| format!("engine failed: {e}"))?;
         Ok(String::new())
     }
 
-    /// Changes the board size, unless the game or the player cannot take it.
     fn boardsize(&mut self, size: Option<&str>) -> Answer {
         let size: usize = size
             .and_then(|s| s.parse().ok())
             .ok_or("boardsize not an integer")?;
+        self.set_size(size)
+    }
+
+    /// Changes the board size and clears the board, unless the game or the player cannot take
+    /// the size.
+    fn set_size(&mut self, size: usize) -> Answer {
         let start = G::resized(&self.start, size).map_err(|_| "unacceptable size")?;
         let old = std::mem::replace(&mut self.start, start);
         if self.new_game().is_err() {
@@ -248,17 +279,27 @@ impl<G: ArenaGame> Server<G> {
         Ok(String::new())
     }
 
-    /// Sets komi (for games that have it) and replays the moves so far under it.
     fn komi(&mut self, komi: Option<&str>) -> Answer {
         let komi: f32 = komi
             .and_then(|k| k.parse().ok())
             .filter(|k: &f32| k.is_finite())
             .ok_or("komi not a float")?;
+        self.set_komi(komi)
+    }
+
+    /// Sets komi (for games that have it) and replays the moves so far under it.
+    fn set_komi(&mut self, komi: f32) -> Answer {
         let Some(start) = G::with_komi(&self.start, komi) else {
             return Ok(String::new());
         };
-        self.start = start;
         let moves = std::mem::take(&mut self.moves);
+        self.replay(start, moves)
+    }
+
+    /// Starts the game over from `start` and plays `moves` (each with whether it is an implied
+    /// pass) again, telling the player.
+    fn replay(&mut self, start: G, moves: Vec<(Action, bool)>) -> Answer {
+        self.start = start;
         self.new_game()?;
         for (action, implied) in moves {
             self.apply(action, implied)?;
@@ -327,7 +368,7 @@ impl<G: ArenaGame> Server<G> {
         }
         let game = self.current().clone();
         if game.status().is_over() {
-            return match game.final_score() {
+            return match game.rules_score() {
                 Some(_) => Ok("pass".into()),
                 None => Err("the game is over".into()),
             };
@@ -344,6 +385,7 @@ impl<G: ArenaGame> Server<G> {
             return Err("engine failed: it chose an illegal move".into());
         }
         self.apply(decision.action, false)?;
+        self.moved = true;
         Ok(game.action_name(decision.action))
     }
 
@@ -381,28 +423,56 @@ impl<G: ArenaGame> Server<G> {
             Ok(game) => game,
             Err(message) => return stream.fail(&message),
         };
+        let searched = self.search_until_input(&game, input, &mut |search| {
+            stream.watch(search);
+            !stream.failed()
+        });
+        match searched {
+            Ok(()) => stream.finish(None),
+            Err(message) => stream.fail(&message),
+        }
+    }
+
+    /// Searches the position the opponent now faces until the next command arrives, so the
+    /// next `genmove` finds the tree grown. A player without a search does not ponder; one
+    /// that fails here fails again at its next move, where it is reported.
+    fn ponder(&mut self, input: &mut Input) {
+        let game = self.current().clone();
+        if !game.status().is_over() {
+            let _ = self.search_until_input(&game, input, &mut |_| true);
+        }
+    }
+
+    /// Searches `game` (each of the player's budgets in turn, reusing the tree) until a line of
+    /// input arrives or `watch`, which sees the tree after each batch, says stop. Where the
+    /// search can grow no further (a proven root, [`MAX_ANALYSIS_NODES`]) it waits for the line.
+    fn search_until_input(
+        &mut self,
+        game: &G,
+        input: &mut Input,
+        watch: Watch<'_, G>,
+    ) -> Result<(), String> {
         loop {
-            let (before, mut full) = (stream.batches, false);
-            let watched = self.engine.turn_watched(&game, &mut |search| {
-                stream.watch(search);
+            let (mut batches, mut full, mut stop) = (0u64, false, false);
+            let searched = self.engine.search_watched(game, &mut |search| {
+                batches += 1;
                 full = search.tree_size() >= MAX_ANALYSIS_NODES;
-                !(full || stream.failed() || input.arrived())
+                stop = !watch(search);
+                !(full || stop || input.arrived())
             });
-            match watched {
-                None => return stream.fail("the player has no search to analyse"),
-                Some(Err(e)) => return stream.fail(&format!("engine failed: {e}")),
-                Some(Ok(_)) => {}
+            match searched {
+                None => return Err("the player has no search to analyse".into()),
+                Some(Err(e)) => return Err(format!("engine failed: {e}")),
+                Some(Ok(())) => {}
             }
-            if stream.failed() || input.arrived() {
-                break;
+            if stop || input.arrived() {
+                return Ok(());
             }
-            // A proven root or a full tree: nothing more to search.
-            if full || stream.batches == before {
+            if full || batches == 0 {
                 input.wait();
-                break;
+                return Ok(());
             }
         }
-        stream.finish(None)
     }
 
     /// The position to analyse for `player` (after a pass where the other side is to move).
@@ -528,7 +598,7 @@ impl<G: ArenaGame> Server<G> {
             .map(|(position, &(action, _))| position.action_name(action))
             .collect();
         let result = if game.status().is_over() {
-            game.final_score().unwrap_or_default()
+            self.scored_end()?.score
         } else {
             "?".into()
         };
@@ -540,8 +610,62 @@ impl<G: ArenaGame> Server<G> {
         let Some(file) = file else {
             return Ok(sgf);
         };
-        write_atomically(file, &sgf).map_err(|e| format!("cannot write {file}: {e}"))?;
+        let text = format!("{sgf}\n");
+        rzero_engine::atomic::write(Path::new(file), text.as_bytes())
+            .map_err(|e| format!("cannot write {file}: {e}"))?;
         Ok(String::new())
+    }
+
+    /// `loadsgf FILE [MOVE]`: the game of an SGF record, its board size and komi, setup stones
+    /// and moves, up to the position before move `MOVE` (1-based, as GTP counts) or to its end.
+    /// All or nothing: where the file cannot be read or played, the game stays as it was.
+    fn loadsgf(&mut self, file: Option<&str>, number: Option<&str>) -> Answer {
+        let file = file.ok_or("missing file name")?;
+        let number = match number {
+            Some(n) => n.parse().map_err(|_| "move number not an integer")?,
+            None => usize::MAX,
+        };
+        let text = std::fs::read_to_string(file).map_err(|_| "cannot load file")?;
+        let record = read_go(&text).map_err(|e| format!("cannot load file: {e}"))?;
+        let (start, moves) = (self.start.clone(), self.moves.clone());
+        let loaded = self.load(&record, number);
+        if loaded.is_err() {
+            self.replay(start, moves)?;
+        }
+        loaded
+    }
+
+    /// Sets the board up as `record` has it before move `number` (see [`Server::loadsgf`]).
+    fn load(&mut self, record: &GoRecord, number: usize) -> Answer {
+        self.set_size(record.size)?;
+        if let Some(komi) = record.komi {
+            self.set_komi(komi as f32)?;
+        }
+        for stone in record.before_move(number) {
+            let colour = color_name(stone.player);
+            self.play(Some(colour), Some(&stone.vertex))
+                .map_err(|e| format!("illegal move in file: {colour} {} ({e})", stone.vertex))?;
+        }
+        Ok(String::new())
+    }
+
+    /// The position's score and stone statuses as players count them (Monte Carlo ownership,
+    /// seeded by the server's seed, so asking again gives the same answer).
+    fn scored_end(&self) -> Result<ScoredEnd, String> {
+        let scored = self.current().scored_end(self.options.seed);
+        scored.ok_or_else(|| "unknown command".into())
+    }
+
+    /// `final_status_list dead|alive|seki`: the stones of that status, on one line.
+    fn final_status_list(&self, status: Option<&str>) -> Answer {
+        let scored = self.scored_end()?;
+        let stones = match status.map(str::to_ascii_lowercase).as_deref() {
+            Some("dead") => scored.dead,
+            Some("alive") => scored.alive,
+            Some("seki") => scored.seki,
+            _ => return Err("syntax error".into()),
+        };
+        Ok(stones.join(" "))
     }
 
     fn time_left(&mut self, args: &[String]) -> Answer {
@@ -554,13 +678,6 @@ impl<G: ArenaGame> Server<G> {
         self.clock.left[player.index()] = Some((time.max(0.0), stones));
         Ok(String::new())
     }
-}
-
-/// Writes `text` to `path` through a temporary file beside it, so `path` is never half written.
-fn write_atomically(path: &str, text: &str) -> io::Result<()> {
-    let temporary = format!("{path}.tmp");
-    std::fs::write(&temporary, format!("{text}\n"))?;
-    std::fs::rename(&temporary, path)
 }
 
 /// A clock's number of seconds: finite (`inf` and `NaN` parse as floats but are no time).

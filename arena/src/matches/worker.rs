@@ -12,7 +12,7 @@ use rzero_engine::{Player, Status};
 
 use super::error::MatchError;
 use super::options::MatchOptions;
-use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
+use crate::formats::records::{Counts, EndReason, GameRecord, Outcome, Side};
 use crate::formats::sgf::SgfError;
 use crate::games::ArenaGame;
 use crate::matches::openings::random_opening;
@@ -138,13 +138,30 @@ fn play_job<G: ArenaGame>(
     } else {
         play_game(cx.start, &opening, [&mut *b, &mut *a], [sb, sa], cx.stop)
     };
-    seats.insert(keys[0], a);
-    seats.insert(keys[1], b);
-    Ok(played.map(|played| {
-        let record = record(cx, job, opening.len(), &played);
+    let played = played.map(|played| {
+        let mut record = record(cx, job, opening.len(), &played);
+        if let Ending::Rules(_) = played.ending {
+            let engine = a
+                .final_count(&played.end)
+                .or_else(|| b.final_count(&played.end));
+            record.counts = counts(&played.end, engine, cx.options.seed);
+        }
         let sgf = played.end.sgf(&record);
         Finished { record, sgf }
-    }))
+    });
+    seats.insert(keys[0], a);
+    seats.insert(keys[1], b);
+    Ok(played)
+}
+
+/// The counts of a game played out to `end`, for games that are scored: the rules', rzero's
+/// `final_score` (seeded by `seed`) and the `engine`'s own.
+fn counts<G: ArenaGame>(end: &G, engine: Option<String>, seed: u64) -> Option<Counts> {
+    Some(Counts {
+        rules: end.rules_score()?,
+        estimate: end.scored_end(seed)?.score,
+        engine,
+    })
 }
 
 /// The record of a finished game.
@@ -203,5 +220,6 @@ fn record<G: ArenaGame>(
         score_a: outcome.score_for_a(first_mover),
         reason,
         seconds_per_move: seconds,
+        counts: None,
     }
 }

@@ -149,6 +149,18 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
         };
         Some(turn)
     }
+
+    fn search_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<(), Failure>> {
+        let searched = match self.bot() {
+            Ok(bot) => bot.choose_watched(game, go_on)?,
+            Err(e) => return Some(Err(e)),
+        };
+        Some(searched.map(|_| ()).map_err(Failure::from))
+    }
 }
 
 /// A legal move after which the mover has won: in Go, a pass after the opponent's pass when the
@@ -200,7 +212,7 @@ pub fn build<G: ArenaGame>(
                     ..SearchConfig::uct(MCTS_SIMS)
                 };
                 let evaluator = RolloutEvaluator::new(rollouts, seed ^ 0x5eed);
-                let bot = MctsBot::new("mcts", config, evaluator)?;
+                let bot = MctsBot::new("mcts", config, evaluator)?.avoiding(G::avoided);
                 Ok(Box::new(bot) as Box<dyn Bot<G>>)
             })
         }

@@ -14,6 +14,7 @@ use rzero_engine::run::RunDir;
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
 
 use super::error::PlayerError;
+use crate::games::ArenaGame;
 use crate::spec::{AZ_SIMS, NetSearch, simulations};
 
 /// The checkpoint directory `path` names: itself, or a run directory's latest checkpoint.
@@ -64,8 +65,9 @@ pub struct AzSettings {
     pub seed: u64,
 }
 
-/// A bot playing `net` in games like `start`.
-pub fn az_bot<G: Game>(
+/// A bot playing `net` in games like `start` (never a move the game says to avoid unless every
+/// other loses, see [`ArenaGame::avoided`]).
+pub fn az_bot<G: ArenaGame>(
     net: &InferenceNet,
     start: &G,
     settings: AzSettings,
@@ -105,7 +107,7 @@ pub fn az_bot<G: Game>(
     // misses a forced win or walks into a proven loss that its search has seen.
     config.solver = true;
     config.seed = settings.seed;
-    let bot = MctsBot::new("az", config, evaluator)?;
+    let bot = MctsBot::new("az", config, evaluator)?.avoiding(G::avoided);
     Ok(Box::new(bot))
 }
 

@@ -1,6 +1,8 @@
 //! Helpers shared by the player, match and binary tests.
 #![allow(dead_code)] // Each test binary compiles this module; not all of them use everything.
 
+pub mod session;
+
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};

@@ -66,6 +66,23 @@ pub trait Contestant<G: Game> {
         let _ = (game, go_on);
         None
     }
+    /// The player's own count of the finished game `end`, as it writes a score (an external
+    /// engine's GTP `final_score`, `B+3.5`), where it gives one.
+    fn final_count(&mut self, end: &G) -> Option<String> {
+        let _ = end;
+        None
+    }
+    /// Searches `game` for what the search shows, without moving or counting it as a turn
+    /// (analysis, and pondering on the opponent's time): the tree is kept for later turns.
+    /// `None` for a player without a search tree.
+    fn search_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<(), Failure>> {
+        let _ = (game, go_on);
+        None
+    }
 }
 
 /// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a

@@ -20,7 +20,7 @@ pub(crate) const BLACK: u8 = 1;
 /// A white stone.
 pub(crate) const WHITE: u8 = 2;
 /// Off the board.
-const BORDER: u8 = 3;
+pub(crate) const BORDER: u8 = 3;
 /// "No point": the chain id of non-stones and the absent ko point.
 pub(crate) const NONE: u16 = 0;
 
@@ -151,6 +151,20 @@ impl Board {
         [p - self.w, p - 1, p + 1, p + self.w]
     }
 
+    /// The four diagonal neighbours of an on-board point (some may be border: below the
+    /// bottom-left point the grid has no cell, so point 0, border, stands for it).
+    #[inline]
+    pub(crate) fn diagonals(&self, p: usize) -> [usize; 4] {
+        let w = self.w;
+        [p.saturating_sub(w + 1), p - w + 1, p + w - 1, p + w + 1]
+    }
+
+    /// The chain of the stone at `p` (its root point); `NONE` for an empty point.
+    #[inline]
+    pub(crate) fn chain_of(&self, p: usize) -> u16 {
+        self.chain[p]
+    }
+
     /// Whether `colour` may play at the empty point `p` without suicide, and what it captures.
     #[inline]
     pub(crate) fn probe(&self, p: usize, colour: u8) -> Probe {
@@ -181,6 +195,52 @@ impl Board {
             }
         }
         probe
+    }
+
+    /// Whether `colour` playing at the empty point `p` would leave a chain of more than one
+    /// stone with a single liberty and capture nothing: a self-atari, which random playouts
+    /// avoid so that seki survives them.
+    pub(crate) fn is_self_atari(&self, p: usize, colour: u8, probe: &Probe) -> bool {
+        if probe.count > 0 {
+            return false;
+        }
+        let mut liberties = [NONE as usize; 2];
+        let mut found = 0;
+        let mut stones = 1;
+        let mut note = |q: usize, found: &mut usize| {
+            if self.colour[q] == EMPTY && q != p && !liberties[..(*found).min(2)].contains(&q) {
+                if *found < 2 {
+                    liberties[*found] = q;
+                }
+                *found += 1;
+            }
+        };
+        let nb = self.neighbours(p);
+        for q in nb {
+            note(q, &mut found);
+        }
+        let roots = nb.map(|q| (self.colour[q] == colour).then(|| self.chain[q]));
+        for (i, root) in roots.iter().enumerate() {
+            let Some(root) = *root else { continue };
+            if roots[..i].contains(&Some(root)) {
+                continue;
+            }
+            let mut s = root as usize;
+            loop {
+                stones += 1;
+                for t in self.neighbours(s) {
+                    note(t, &mut found);
+                }
+                if found >= 2 {
+                    return false;
+                }
+                s = self.next[s] as usize;
+                if s == root as usize {
+                    break;
+                }
+            }
+        }
+        stones > 1 && found < 2
     }
 
     /// The stone hash after `colour` plays at `p`, given `probe` for that move.

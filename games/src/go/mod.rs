@@ -7,6 +7,8 @@
 //!
 //! Modules: `board` (stones, chains with pseudo-liberties, captures, the stone hash), `history`
 //! (earlier positions for superko, recent boards for the encoding), `score` (Tromp-Taylor area),
+//! `eyes` (true eyes, which a player should not fill), `final_status` (dead stones, seki and the
+//! score by Monte Carlo ownership),
 //! `notation` (GTP vertices), `encode` (network planes), `game` (the [`Game`] implementation),
 //! `display` (the text board), `config`, `geometry` and `zobrist`.
 
@@ -14,6 +16,8 @@ mod board;
 mod config;
 mod display;
 mod encode;
+mod eyes;
+mod final_status;
 mod game;
 mod geometry;
 mod history;
@@ -26,6 +30,7 @@ use rzero_engine::{Action, Game, Player, Status};
 
 use board::{BLACK, Board, EMPTY, NONE, WHITE};
 pub use config::{GoConfig, GoConfigError, MAX_HISTORY, MAX_SIZE, MIN_SIZE};
+pub use final_status::{FinalStatus, PLAYOUTS};
 use history::{PastBoards, Positions};
 
 /// A Go position together with everything the rules need from its past.
@@ -118,6 +123,13 @@ impl Go {
             WHITE => Some(Player::Second),
             _ => None,
         }
+    }
+
+    /// Whether `action` puts a stone of the side to move into one of its own true eyes (the
+    /// usual diagonal rule, see `eyes`): a move a player should make only when all others lose.
+    pub fn fills_own_eye(&self, action: Action) -> bool {
+        action < self.pass_action()
+            && eyes::is_true_eye(&self.board, self.board.point(action), self.colour())
     }
 
     /// How many of the last plies were passes (2 ends the game).
