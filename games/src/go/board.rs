@@ -219,7 +219,7 @@ impl Board {
         for q in nb {
             note(q, &mut found);
         }
-        let roots = nb.map(|q| (self.colour[q] == colour).then(|| self.chain[q]));
+        let roots = nb.map(|q| (self.colour[q] == colour).then_some(self.chain[q]));
         for (i, root) in roots.iter().enumerate() {
             let Some(root) = *root else { continue };
             if roots[..i].contains(&Some(root)) {

@@ -87,14 +87,9 @@ impl Go {
     /// The mean of `ownership` over the chain of the stone at padded point `p`.
     fn chain_ownership(&self, p: usize, ownership: &[f32]) -> f32 {
         let root = self.board.chain_of(p);
-        let n = self.size();
-        let (mut sum, mut count) = (0.0, 0);
-        for a in 0..n * n {
-            if self.board.chain_of(self.board.point(a)) == root {
-                sum += ownership[a];
-                count += 1;
-            }
-        }
+        let (sum, count) = (ownership.iter().enumerate())
+            .filter(|&(a, _)| self.board.chain_of(self.board.point(a)) == root)
+            .fold((0.0, 0), |(sum, count), (_, &o)| (sum + o, count + 1));
         sum / count as f32
     }
 
