@@ -7,7 +7,7 @@
 use rzero_engine::Game;
 use rzero_engine::bot::{Bot, MinimaxBot};
 use rzero_games::connect4::Connect4;
-use rzero_games::go::{Go, GoConfig, GoConfigError};
+use rzero_games::go::{Go, GoConfig, GoConfigError, PLAYOUTS};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_games::{GameKind, UnknownGame};
 
@@ -56,6 +56,18 @@ pub trait ArenaGame: Game {
     /// has none.
     fn solver_bot(seed: u64) -> Result<Box<dyn Bot<Self>>, GameError>;
 
+    /// The board size of a game with handicap stones and SGF records (Go); `None` elsewhere.
+    fn go_size(&self) -> Option<usize> {
+        None
+    }
+
+    /// The game from `self` (its start) through `moves` (GTP vertices) as SGF, with `result`
+    /// (`?` while it goes on); `None` for games without SGF.
+    fn moves_sgf(&self, moves: &[String], result: &str) -> Option<Result<String, SgfError>> {
+        let _ = (moves, result);
+        None
+    }
+
     /// The GTP commands that set an external engine up for a game from `start`.
     fn gtp_setup(start: &Self) -> Vec<String> {
         let _ = start;
@@ -71,9 +83,26 @@ pub trait ArenaGame: Game {
         None
     }
 
-    /// The score as GTP `final_score` gives it (`B+3.5`), for games that are scored.
-    fn final_score(&self) -> Option<String> {
+    /// The rules' count of the position (`B+3.5`: Go's Tromp-Taylor area with komi, every
+    /// stone alive), for games that are scored.
+    fn rules_score(&self) -> Option<String> {
         None
+    }
+
+    /// The score as players count it (GTP `final_score`), dead stones taken off, and the
+    /// dead, alive and seki stones (GTP `final_status_list`), estimated by Monte Carlo
+    /// ownership seeded by `seed` (see `rzero_games::go::FinalStatus`); for games that are
+    /// scored that way.
+    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
+        let _ = seed;
+        None
+    }
+
+    /// Whether the side to move should play `action` only when every other move loses (Go:
+    /// filling its own true eye); search players avoid such moves.
+    fn avoided(&self, action: rzero_engine::Action) -> bool {
+        let _ = action;
+        false
     }
 
     /// Whether a random opening may use `action` here (Go keeps passes out of openings).
@@ -151,12 +180,27 @@ impl ArenaGame for Go {
         Go::try_new(config).ok()
     }
 
-    fn final_score(&self) -> Option<String> {
+    fn rules_score(&self) -> Option<String> {
         Some(score_text(self.score()))
+    }
+
+    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
+        let status = self.estimate_end(PLAYOUTS, seed);
+        let vertices = |actions: Vec<usize>| actions.into_iter().map(|a| self.action_name(a));
+        Some(ScoredEnd {
+            score: score_text(status.score),
+            alive: vertices(status.alive(self)).collect(),
+            dead: vertices(status.dead).collect(),
+            seki: vertices(status.seki).collect(),
+        })
     }
 
     fn opening_move_ok(&self, action: rzero_engine::Action) -> bool {
         action != self.pass_action()
+    }
+
+    fn avoided(&self, action: rzero_engine::Action) -> bool {
+        self.fills_own_eye(action)
     }
 
     fn sgf(&self, record: &GameRecord) -> Option<Result<String, SgfError>> {
@@ -165,22 +209,56 @@ impl ArenaGame for Go {
             Side::B => (&record.player_b, &record.player_a),
         };
         let result = sgf_result(self, record);
-        let config = self.config();
-        let game = GoGame {
-            size: config.size,
-            komi: f64::from(config.komi),
-            rules: if config.superko {
-                "Tromp-Taylor"
-            } else {
-                "Tromp-Taylor, simple ko"
-            },
-            black,
-            white,
-            result: &result,
-            moves: &record.moves,
-        };
-        Some(write_go(&game))
+        Some(go_sgf(
+            self.config(),
+            [black.as_str(), white.as_str()],
+            &result,
+            &record.moves,
+        ))
     }
+
+    fn go_size(&self) -> Option<usize> {
+        Some(self.size())
+    }
+
+    fn moves_sgf(&self, moves: &[String], result: &str) -> Option<Result<String, SgfError>> {
+        Some(go_sgf(self.config(), ["", ""], result, moves))
+    }
+}
+
+/// A Go game under `config` as SGF: `players` black and white, `result`, `moves`.
+fn go_sgf(
+    config: &GoConfig,
+    [black, white]: [&str; 2],
+    result: &str,
+    moves: &[String],
+) -> Result<String, SgfError> {
+    write_go(&GoGame {
+        size: config.size,
+        komi: f64::from(config.komi),
+        rules: if config.superko {
+            "Tromp-Taylor"
+        } else {
+            "Tromp-Taylor, simple ko"
+        },
+        black,
+        white,
+        result,
+        moves,
+    })
+}
+
+/// A scored end of a game as players count it: the score and each stone's status (vertices).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScoredEnd {
+    /// `B+3.5`, `W+0.5` or `0`.
+    pub score: String,
+    /// Stones that live (not in seki).
+    pub alive: Vec<String>,
+    /// Stones that are dead.
+    pub dead: Vec<String>,
+    /// Stones that live in seki.
+    pub seki: Vec<String>,
 }
 
 /// `B+3.5`, `W+0.5` or `0` for a Black-minus-White score.

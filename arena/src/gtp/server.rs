@@ -7,16 +7,22 @@
 //! response, `?` where it cannot be parsed; only `quit` and the end of the input end it.
 
 use std::io::{self, BufRead, Write};
+use std::path::Path;
 use std::time::Duration;
 
+use rzero_engine::search::Search;
 use rzero_engine::{Action, Player};
 
-use super::protocol::{Command, lossy_lines, parse_color, parse_command, response};
-use crate::games::ArenaGame;
+use super::analyze::{ANALYZE_COMMANDS, MAX_ANALYSIS_NODES, Request, Stream};
+use super::handicap;
+use super::input::Input;
+use super::protocol::{Command, color_name, parse_color, parse_command, response};
+use crate::formats::sgf_read::{GoRecord, read_go};
+use crate::games::{ArenaGame, ScoredEnd};
 use crate::players::{Contestant, Turn};
 
-/// The commands every game answers.
-const COMMANDS: [&str; 16] = [
+/// The commands every game answers (those of [`GO_COMMANDS`] Go only).
+const COMMANDS: [&str; 24] = [
     "protocol_version",
     "name",
     "version",
@@ -33,6 +39,33 @@ const COMMANDS: [&str; 16] = [
     "time_settings",
     "time_left",
     "final_score",
+    "kgs-time_settings",
+    "gogui-analyze_commands",
+    "fixed_handicap",
+    "place_free_handicap",
+    "set_free_handicap",
+    "printsgf",
+    "loadsgf",
+    "final_status_list",
+];
+
+/// The commands only Go answers.
+const GO_COMMANDS: [&str; 7] = [
+    "final_score",
+    "final_status_list",
+    "fixed_handicap",
+    "place_free_handicap",
+    "set_free_handicap",
+    "printsgf",
+    "loadsgf",
+];
+
+/// GoGui's analysis menu: `type/label/command`, Go's entries last.
+const GOGUI_ANALYZE: [&str; 4] = [
+    "string/Show board/showboard",
+    "string/Final score/final_score",
+    "plist/Dead stones/final_status_list dead",
+    "string/Game as SGF/printsgf",
 ];
 
 /// Moves assumed left in the main time, to split it into a time per move.
@@ -75,6 +108,17 @@ impl Clock {
     }
 }
 
+/// How the server plays.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ServeOptions {
+    /// Base seed of the player's games (mixed with the game number).
+    pub seed: u64,
+    /// Search on the opponent's time: after each move it generates, the player's search goes on
+    /// in the position the opponent faces until the next command arrives, and the tree is kept
+    /// for the next `genmove` where the opponent's move is in it.
+    pub ponder: bool,
+}
+
 /// The game being played and the player answering `genmove`.
 struct Server<G: ArenaGame> {
     start: G,
@@ -82,20 +126,26 @@ struct Server<G: ArenaGame> {
     /// The moves played, each with whether it is a pass implied by an out-of-turn move.
     moves: Vec<(Action, bool)>,
     engine: Box<dyn Contestant<G>>,
-    seed: u64,
+    options: ServeOptions,
     games: u64,
     clock: Clock,
+    /// Whether the player has just generated a move (and may ponder).
+    moved: bool,
 }
 
 /// What a command handler returns: the response text, or the failure message.
 type Answer = Result<String, String>;
 
-/// Answers GTP commands from `input` on `output` until `quit` or the end of the input.
+/// What sees a player's search after each batch, and says whether it goes on.
+type Watch<'a, G> = &'a mut dyn FnMut(&Search<G>) -> bool;
+
+/// Answers GTP commands from `input` (read on a thread of its own) on `output` until `quit` or
+/// the end of the input.
 pub fn serve<G: ArenaGame>(
     start: G,
     engine: Box<dyn Contestant<G>>,
-    seed: u64,
-    input: impl BufRead,
+    options: ServeOptions,
+    input: impl BufRead + Send + 'static,
     mut output: impl Write,
 ) -> io::Result<()> {
     let mut server = Server {
@@ -103,24 +153,33 @@ pub fn serve<G: ArenaGame>(
         start,
         moves: Vec::new(),
         engine,
-        seed,
+        options,
         games: 0,
         clock: Clock::default(),
+        moved: false,
     };
     server.new_game().map_err(io::Error::other)?;
-    for line in lossy_lines(input) {
+    let mut input = Input::spawn(input);
+    while let Some(line) = input.next_line() {
         let Some(command) = parse_command(&line?) else {
             continue;
         };
-        let answer = server.handle(&command);
-        let (ok, text) = match &answer {
-            Ok(text) => (true, text.as_str()),
-            Err(text) => (false, text.as_str()),
-        };
-        output.write_all(response(command.id.as_deref(), ok, text).as_bytes())?;
-        output.flush()?;
-        if command.name == "quit" {
-            break;
+        if let Some(request) = Request::parse(&command.name, &command.args) {
+            server.analyze(&command, request, &mut input, &mut output)?;
+        } else {
+            let answer = server.handle(&command);
+            let (ok, text) = match &answer {
+                Ok(text) => (true, text.as_str()),
+                Err(text) => (false, text.as_str()),
+            };
+            output.write_all(response(command.id.as_deref(), ok, text).as_bytes())?;
+            output.flush()?;
+            if command.name == "quit" {
+                break;
+            }
+        }
+        if std::mem::take(&mut server.moved) && server.options.ponder {
+            server.ponder(&mut input);
         }
     }
     Ok(())
@@ -134,7 +193,8 @@ impl<G: ArenaGame> Server<G> {
     }
 
     fn known(&self, name: &str) -> bool {
-        COMMANDS.contains(&name) && (name != "final_score" || self.start.final_score().is_some())
+        let ours = COMMANDS.contains(&name) || ANALYZE_COMMANDS.contains(&name);
+        ours && (!GO_COMMANDS.contains(&name) || self.start.go_size().is_some())
     }
 
     fn handle(&mut self, c: &Command) -> Answer {
@@ -156,14 +216,33 @@ impl<G: ArenaGame> Server<G> {
             "genmove" => self.genmove(arg(0)),
             "undo" => self.undo(),
             "showboard" => Ok(format!("\n{}", self.current())),
-            "final_score" => Ok(self.current().final_score().unwrap_or_default()),
+            "final_score" => Ok(self.scored_end()?.score),
+            "final_status_list" => self.final_status_list(arg(0)),
             "time_settings" => self.time_settings(&c.args),
-            _ => self.time_left(&c.args),
+            "time_left" => self.time_left(&c.args),
+            "kgs-time_settings" => self.kgs_time_settings(&c.args),
+            "gogui-analyze_commands" => Ok(self.gogui_analyze_commands()),
+            "fixed_handicap" => self.handicap(arg(0), false),
+            "place_free_handicap" => self.handicap(arg(0), true),
+            "set_free_handicap" => self.set_free_handicap(&c.args),
+            "loadsgf" => self.loadsgf(arg(0), arg(1)),
+            _ => self.printsgf(arg(0)),
         }
     }
 
+    fn gogui_analyze_commands(&self) -> String {
+        let go = self.start.go_size().is_some();
+        let entries = if go {
+            &GOGUI_ANALYZE[..]
+        } else {
+            &GOGUI_ANALYZE[..1]
+        };
+        entries.join("\n")
+    }
+
     fn list_commands(&self) -> String {
-        let names: Vec<&str> = COMMANDS.into_iter().filter(|n| self.known(n)).collect();
+        let all = COMMANDS.into_iter().chain(ANALYZE_COMMANDS);
+        let names: Vec<&str> = all.filter(|n| self.known(n)).collect();
         names.join("\n")
     }
 
@@ -173,18 +252,23 @@ impl<G: ArenaGame> Server<G> {
         self.positions.push(self.start.clone());
         self.moves.clear();
         self.games += 1;
-        let seed = self.seed.wrapping_add(self.games);
+        let seed = self.options.seed.wrapping_add(self.games);
         self.engine
             .new_game(&self.start, seed)
             .map_err(|e| format!("engine failed: {e}"))?;
         Ok(String::new())
     }
 
-    /// Changes the board size, unless the game or the player cannot take it.
     fn boardsize(&mut self, size: Option<&str>) -> Answer {
         let size: usize = size
             .and_then(|s| s.parse().ok())
             .ok_or("boardsize not an integer")?;
+        self.set_size(size)
+    }
+
+    /// Changes the board size and clears the board, unless the game or the player cannot take
+    /// the size.
+    fn set_size(&mut self, size: usize) -> Answer {
         let start = G::resized(&self.start, size).map_err(|_| "unacceptable size")?;
         let old = std::mem::replace(&mut self.start, start);
         if self.new_game().is_err() {
@@ -195,17 +279,27 @@ impl<G: ArenaGame> Server<G> {
         Ok(String::new())
     }
 
-    /// Sets komi (for games that have it) and replays the moves so far under it.
     fn komi(&mut self, komi: Option<&str>) -> Answer {
         let komi: f32 = komi
             .and_then(|k| k.parse().ok())
             .filter(|k: &f32| k.is_finite())
             .ok_or("komi not a float")?;
+        self.set_komi(komi)
+    }
+
+    /// Sets komi (for games that have it) and replays the moves so far under it.
+    fn set_komi(&mut self, komi: f32) -> Answer {
         let Some(start) = G::with_komi(&self.start, komi) else {
             return Ok(String::new());
         };
-        self.start = start;
         let moves = std::mem::take(&mut self.moves);
+        self.replay(start, moves)
+    }
+
+    /// Starts the game over from `start` and plays `moves` (each with whether it is an implied
+    /// pass) again, telling the player.
+    fn replay(&mut self, start: G, moves: Vec<(Action, bool)>) -> Answer {
+        self.start = start;
         self.new_game()?;
         for (action, implied) in moves {
             self.apply(action, implied)?;
@@ -263,21 +357,26 @@ impl<G: ArenaGame> Server<G> {
     }
 
     fn genmove(&mut self, color: Option<&str>) -> Answer {
+        self.generate(color, None)
+    }
+
+    /// `genmove`, with the player's search watched by `watch` where it has one.
+    fn generate(&mut self, color: Option<&str>, watch: Option<Watch<'_, G>>) -> Answer {
         let player = color.and_then(parse_color).ok_or("invalid color")?;
         if let Some((pass, _)) = self.pass_for(player)? {
             self.apply(pass, true)?;
         }
         let game = self.current().clone();
         if game.status().is_over() {
-            return match game.final_score() {
+            return match game.rules_score() {
                 Some(_) => Ok("pass".into()),
                 None => Err("the game is over".into()),
             };
         }
         self.engine.set_move_time(self.clock.per_move(player));
-        let turn = self
-            .engine
-            .turn(&game)
+        let watched = watch.and_then(|w| self.engine.turn_watched(&game, w));
+        let turn = watched
+            .unwrap_or_else(|| self.engine.turn(&game))
             .map_err(|e| format!("engine failed: {e}"))?;
         let Turn::Play(decision) = turn else {
             return Ok("resign".into());
@@ -286,7 +385,104 @@ impl<G: ArenaGame> Server<G> {
             return Err("engine failed: it chose an illegal move".into());
         }
         self.apply(decision.action, false)?;
+        self.moved = true;
         Ok(game.action_name(decision.action))
+    }
+
+    /// Answers an analysis command (see [`super::analyze`]), writing as the search goes: the
+    /// `genmove` forms until the move's budget is spent, the others until the next line of input
+    /// arrives (or the search can grow no further).
+    fn analyze(
+        &mut self,
+        command: &Command,
+        request: Result<Request, String>,
+        input: &mut Input,
+        out: &mut impl Write,
+    ) -> io::Result<()> {
+        let id = command.id.as_deref();
+        let request = match request {
+            Ok(request) => request,
+            Err(message) => {
+                out.write_all(response(id, false, &message).as_bytes())?;
+                return out.flush();
+            }
+        };
+        let mut stream = Stream::new(out, id, &request);
+        if request.genmove {
+            let color = request.player.map(color_name);
+            let mut watch = |search: &Search<G>| {
+                stream.watch(search);
+                !stream.failed()
+            };
+            return match self.generate(color, Some(&mut watch)) {
+                Ok(vertex) => stream.finish(Some(&format!("play {vertex}"))),
+                Err(message) => stream.fail(&message),
+            };
+        }
+        let game = match self.analysed(request.player) {
+            Ok(game) => game,
+            Err(message) => return stream.fail(&message),
+        };
+        let searched = self.search_until_input(&game, input, &mut |search| {
+            stream.watch(search);
+            !stream.failed()
+        });
+        match searched {
+            Ok(()) => stream.finish(None),
+            Err(message) => stream.fail(&message),
+        }
+    }
+
+    /// Searches the position the opponent now faces until the next command arrives, so the
+    /// next `genmove` finds the tree grown. A player without a search does not ponder; one
+    /// that fails here fails again at its next move, where it is reported.
+    fn ponder(&mut self, input: &mut Input) {
+        let game = self.current().clone();
+        if !game.status().is_over() {
+            let _ = self.search_until_input(&game, input, &mut |_| true);
+        }
+    }
+
+    /// Searches `game` (each of the player's budgets in turn, reusing the tree) until a line of
+    /// input arrives or `watch`, which sees the tree after each batch, says stop. Where the
+    /// search can grow no further (a proven root, [`MAX_ANALYSIS_NODES`]) it waits for the line.
+    fn search_until_input(
+        &mut self,
+        game: &G,
+        input: &mut Input,
+        watch: Watch<'_, G>,
+    ) -> Result<(), String> {
+        loop {
+            let (mut batches, mut full, mut stop) = (0u64, false, false);
+            let searched = self.engine.search_watched(game, &mut |search| {
+                batches += 1;
+                full = search.tree_size() >= MAX_ANALYSIS_NODES;
+                stop = !watch(search);
+                !(full || stop || input.arrived())
+            });
+            match searched {
+                None => return Err("the player has no search to analyse".into()),
+                Some(Err(e)) => return Err(format!("engine failed: {e}")),
+                Some(Ok(())) => {}
+            }
+            if stop || input.arrived() {
+                return Ok(());
+            }
+            if full || batches == 0 {
+                input.wait();
+                return Ok(());
+            }
+        }
+    }
+
+    /// The position to analyse for `player` (after a pass where the other side is to move).
+    fn analysed(&self, player: Option<Player>) -> Result<G, String> {
+        let pass = player.map(|p| self.pass_for(p)).transpose()?.flatten();
+        let game = pass.map_or_else(|| self.current().clone(), |(_, after)| after);
+        if game.status().is_over() {
+            return Err("the game is over".into());
+        }
+        Ok(game)
     }
 
     fn undo(&mut self) -> Answer {
@@ -323,6 +519,153 @@ impl<G: ArenaGame> Server<G> {
             left: [None; 2],
         };
         Ok(String::new())
+    }
+
+    /// KGS's time systems onto the clock: `none`, `absolute MAIN`, `byoyomi MAIN PERIOD
+    /// PERIODS` (a period a move, so as Canadian with one stone) and `canadian MAIN BYO STONES`.
+    fn kgs_time_settings(&mut self, args: &[String]) -> Answer {
+        let Some((system, numbers)) = args.split_first() else {
+            return Err("syntax error".into());
+        };
+        fn settings(main: &str, byo: &str, stones: &str) -> [String; 3] {
+            [main, byo, stones].map(str::to_string)
+        }
+        match (system.to_ascii_lowercase().as_str(), numbers) {
+            ("none", []) => {
+                self.clock = Clock::default();
+                Ok(String::new())
+            }
+            ("absolute", [main]) => self.time_settings(&settings(main, "0", "0")),
+            ("byoyomi", [main, period, periods]) if periods.parse::<u32>().is_ok() => {
+                self.time_settings(&settings(main, period, "1"))
+            }
+            ("canadian", [main, byo, stones]) => self.time_settings(&settings(main, byo, stones)),
+            _ => Err("syntax error".into()),
+        }
+    }
+
+    /// `fixed_handicap N` (the specification's layout) and `place_free_handicap N` (the same
+    /// points: the engine may place fewer than asked, at most the layout's maximum): black
+    /// stones on the empty board, white then to move.
+    fn handicap(&mut self, stones: Option<&str>, free: bool) -> Answer {
+        let size = self.start.go_size().ok_or("unknown command")?;
+        let stones: usize = stones
+            .and_then(|s| s.parse().ok())
+            .ok_or("invalid number of stones")?;
+        if !self.moves.is_empty() {
+            return Err("board not empty".into());
+        }
+        let placed = if free {
+            stones.min(handicap::max_fixed(size))
+        } else {
+            stones
+        };
+        let vertices = handicap::fixed_points(size, placed)?;
+        self.place_handicap(&vertices)?;
+        Ok(vertices.join(" "))
+    }
+
+    /// `set_free_handicap V...`: black stones where the controller says, on the empty board.
+    fn set_free_handicap(&mut self, vertices: &[String]) -> Answer {
+        if !self.moves.is_empty() {
+            return Err("board not empty".into());
+        }
+        if vertices.len() < 2 {
+            return Err("invalid number of stones".into());
+        }
+        self.place_handicap(vertices)?;
+        Ok(String::new())
+    }
+
+    /// Plays `vertices` for black (white passing between them); all or none.
+    fn place_handicap(&mut self, vertices: &[String]) -> Result<(), String> {
+        for vertex in vertices {
+            if let Err(message) = self.play(Some("b"), Some(vertex.as_str())) {
+                while !self.moves.is_empty() {
+                    self.undo()?;
+                }
+                return Err(format!("{message}: {vertex}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// `printsgf [FILE]`: the game so far as SGF, as the response or into `FILE` (written whole
+    /// or not at all).
+    fn printsgf(&self, file: Option<&str>) -> Answer {
+        let game = self.current();
+        let moves: Vec<String> = (self.positions.iter().zip(&self.moves))
+            .map(|(position, &(action, _))| position.action_name(action))
+            .collect();
+        let result = if game.status().is_over() {
+            self.scored_end()?.score
+        } else {
+            "?".into()
+        };
+        let sgf = self
+            .start
+            .moves_sgf(&moves, &result)
+            .ok_or("unknown command")?;
+        let sgf = sgf.map_err(|e| e.to_string())?;
+        let Some(file) = file else {
+            return Ok(sgf);
+        };
+        let text = format!("{sgf}\n");
+        rzero_engine::atomic::write(Path::new(file), text.as_bytes())
+            .map_err(|e| format!("cannot write {file}: {e}"))?;
+        Ok(String::new())
+    }
+
+    /// `loadsgf FILE [MOVE]`: the game of an SGF record, its board size and komi, setup stones
+    /// and moves, up to the position before move `MOVE` (1-based, as GTP counts) or to its end.
+    /// All or nothing: where the file cannot be read or played, the game stays as it was.
+    fn loadsgf(&mut self, file: Option<&str>, number: Option<&str>) -> Answer {
+        let file = file.ok_or("missing file name")?;
+        let number = match number {
+            Some(n) => n.parse().map_err(|_| "move number not an integer")?,
+            None => usize::MAX,
+        };
+        let text = std::fs::read_to_string(file).map_err(|_| "cannot load file")?;
+        let record = read_go(&text).map_err(|e| format!("cannot load file: {e}"))?;
+        let (start, moves) = (self.start.clone(), self.moves.clone());
+        let loaded = self.load(&record, number);
+        if loaded.is_err() {
+            self.replay(start, moves)?;
+        }
+        loaded
+    }
+
+    /// Sets the board up as `record` has it before move `number` (see [`Server::loadsgf`]).
+    fn load(&mut self, record: &GoRecord, number: usize) -> Answer {
+        self.set_size(record.size)?;
+        if let Some(komi) = record.komi {
+            self.set_komi(komi as f32)?;
+        }
+        for stone in record.before_move(number) {
+            let colour = color_name(stone.player);
+            self.play(Some(colour), Some(&stone.vertex))
+                .map_err(|e| format!("illegal move in file: {colour} {} ({e})", stone.vertex))?;
+        }
+        Ok(String::new())
+    }
+
+    /// The position's score and stone statuses as players count them (Monte Carlo ownership,
+    /// seeded by the server's seed, so asking again gives the same answer).
+    fn scored_end(&self) -> Result<ScoredEnd, String> {
+        let scored = self.current().scored_end(self.options.seed);
+        scored.ok_or_else(|| "unknown command".into())
+    }
+
+    /// `final_status_list dead|alive|seki`: the stones of that status, on one line.
+    fn final_status_list(&self, status: Option<&str>) -> Answer {
+        let scored = self.scored_end()?;
+        let stones = match status.map(str::to_ascii_lowercase).as_deref() {
+            Some("dead") => scored.dead,
+            Some("alive") => scored.alive,
+            Some("seki") => scored.seki,
+            _ => return Err("syntax error".into()),
+        };
+        Ok(stones.join(" "))
     }
 
     fn time_left(&mut self, args: &[String]) -> Answer {

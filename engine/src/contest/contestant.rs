@@ -5,6 +5,7 @@ use std::time::Duration;
 
 use crate::bot::{Bot, BotError, Decision};
 use crate::game::{Action, Game};
+use crate::search::Search;
 
 /// What a player does on its turn.
 #[derive(Clone, Debug, PartialEq)]
@@ -55,6 +56,33 @@ pub trait Contestant<G: Game> {
     fn set_move_time(&mut self, time: Option<Duration>) {
         let _ = time;
     }
+    /// [`Contestant::turn`] with its search in view (see [`Bot::choose_watched`]); `None` for a
+    /// player without a search tree.
+    fn turn_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Turn, Failure>> {
+        let _ = (game, go_on);
+        None
+    }
+    /// The player's own count of the finished game `end`, as it writes a score (an external
+    /// engine's GTP `final_score`, `B+3.5`), where it gives one.
+    fn final_count(&mut self, end: &G) -> Option<String> {
+        let _ = end;
+        None
+    }
+    /// Searches `game` for what the search shows, without moving or counting it as a turn
+    /// (analysis, and pondering on the opponent's time): the tree is kept for later turns.
+    /// `None` for a player without a search tree.
+    fn search_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<(), Failure>> {
+        let _ = (game, go_on);
+        None
+    }
 }
 
 /// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a
@@ -84,5 +112,14 @@ impl<G: Game> Contestant<G> for BotSeat<'_, G> {
     fn undo(&mut self, _plies: usize) -> Result<(), Failure> {
         self.0.reset();
         Ok(())
+    }
+
+    fn turn_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Turn, Failure>> {
+        let chosen = self.0.choose_watched(game, go_on)?;
+        Some(chosen.map(Turn::Play).map_err(Failure::from))
     }
 }

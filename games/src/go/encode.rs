@@ -99,7 +99,7 @@ fn write_liberties(board: &Board, mover: usize, out: &mut [f32]) {
             if colour == EMPTY {
                 continue;
             }
-            let root = board.chain_root(p);
+            let root = usize::from(board.chain_of(p));
             if counted[root] == 0 {
                 counted[root] = board.liberties(p, LIBERTY_CLASSES) as u8;
             }
