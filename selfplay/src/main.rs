@@ -11,9 +11,9 @@
 //! selfplay actor --run URL [--id NAME] [--games N] [--chunks N] [--threads T] [--cache DIR]
 //! ```
 //!
-//! A URL is a folder (a path or `file://`) or `s3://bucket/prefix` (endpoint and credentials
-//! from `AWS_ENDPOINT`, `AWS_ACCESS_KEY_ID`, `AWS_SECRET_ACCESS_KEY`, `AWS_REGION`,
-//! `AWS_ALLOW_HTTP`).
+//! A URL is a folder (a path or `file://`), `s3://bucket/prefix`, `gs://bucket/prefix` or
+//! `az://container/prefix`; endpoints and credentials come from the `AWS_*`, `GOOGLE_*` and
+//! `AZURE_*` variables (docs/scaleout.md).
 //!
 //! Every failure is one line, `selfplay: ...`, and a non-zero exit status (2 for bad usage).
 
@@ -125,7 +125,8 @@ enum Sub {
     /// Train a run shared with actors: create it in URL (or resume it), take in the actors'
     /// games, publish checkpoints and metrics. One learner per run.
     Learner {
-        /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
+        /// The run: a folder, file://PATH, s3://BUCKET/PREFIX, gs://BUCKET/PREFIX or
+        /// az://CONTAINER/PREFIX.
         #[arg(long, value_name = "URL")]
         run: String,
         /// A new run's definition (on resuming only the budget and threads may be given).

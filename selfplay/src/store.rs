@@ -1,20 +1,25 @@
 //! The object store a scaled-out run lives in, addressed by URL: a plain path or `file://` (the
-//! local filesystem) or `s3://bucket/prefix` (AWS S3, MinIO, any S3-compatible store; endpoint
-//! and credentials from the usual `AWS_*` variables), through the `object_store` crate.
+//! local filesystem), `s3://bucket/prefix` (AWS S3, MinIO, any S3-compatible store),
+//! `gs://bucket/prefix` (Google Cloud Storage) or `az://container/prefix` (Azure Blob Storage),
+//! through the `object_store` crate; endpoints and credentials come from the variables that
+//! crate's builders read (`AWS_*`, `GOOGLE_*`, `AZURE_*`).
 //!
 //! `object_store` is async; a [`Store`] owns a small runtime and offers blocking calls, so the
 //! roles stay synchronous. Objects are put whole, so a reader never sees half of one. A call
 //! that fails for a reason that may pass (the server stopped, the network down) is retried with
 //! exponential backoff until [`Store::outage`] has passed, so a role outlives a store restart.
+//! Conditional puts ([`Store::put_if`]) let one writer win a race; [`Store::conditions`] finds
+//! out whether the store honours them.
 
-use std::sync::Arc;
+use std::str::FromStr;
+use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
 use object_store::path::Path as Key;
-use object_store::{ObjectStore, ObjectStoreExt, PutPayload};
+use object_store::{ObjectStore, ObjectStoreExt, PutMode, PutPayload, UpdateVersion};
 
 /// The URL schemes this build reads.
-pub const SCHEMES: &str = "a path, file://, s3://";
+pub const SCHEMES: &str = "a path, file://, s3://, gs://, az://";
 
 /// Why the store could not be used; one line.
 #[derive(Debug, thiserror::Error)]
@@ -39,12 +44,46 @@ pub enum StoreError {
     },
 }
 
+/// The version of an object as read or written: what [`Condition::Unchanged`] compares.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub struct Version(UpdateVersion);
+
+/// When a conditional put may write.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Condition {
+    /// Only if there is no such object.
+    Absent,
+    /// Only if the object is still at this version.
+    Unchanged(Version),
+}
+
+/// What a conditional put did.
+#[derive(Clone, PartialEq, Eq, Debug)]
+pub enum Put {
+    /// It wrote the object, now at this version.
+    Done(Version),
+    /// It did not: the condition failed (another writer got there first).
+    Lost,
+    /// The store cannot put under this condition.
+    Unsupported,
+}
+
+/// Which conditional puts a store honours ([`Store::conditions`]).
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub struct Conditions {
+    /// [`Condition::Absent`]: create only if missing.
+    pub create: bool,
+    /// [`Condition::Unchanged`]: replace only an unchanged object.
+    pub update: bool,
+}
+
 /// A run's store: objects under one prefix of one bucket or folder.
 pub struct Store {
     url: String,
     inner: Arc<dyn ObjectStore>,
     prefix: Key,
     runtime: tokio::runtime::Runtime,
+    conditions: OnceLock<Conditions>,
     /// How long a call keeps retrying an unreachable store before it gives up.
     pub outage: Duration,
 }
@@ -59,14 +98,14 @@ impl std::fmt::Debug for Store {
 const MAX_BACKOFF: Duration = Duration::from_secs(5);
 
 impl Store {
-    /// Opens the store at `url`, configured from the process's `AWS_*` variables; a plain
-    /// path or `file://` folder is created if missing.
+    /// Opens the store at `url`, configured from the process's environment; a plain path or
+    /// `file://` folder is created if missing.
     pub fn open(url: &str) -> Result<Store, StoreError> {
         Store::open_with(url, std::env::vars())
     }
 
-    /// Opens the store at `url` configured by `vars` (`AWS_ENDPOINT`, `AWS_ACCESS_KEY_ID`,
-    /// ...; others are ignored).
+    /// Opens the store at `url` configured by `vars`: those of its scheme's prefix (`AWS_`,
+    /// `GOOGLE_`, `AZURE_`) that `object_store` knows; others are ignored.
     pub fn open_with(
         url: &str,
         vars: impl IntoIterator<Item = (String, String)>,
@@ -78,31 +117,16 @@ impl Store {
         let (inner, prefix): (Arc<dyn ObjectStore>, Key) = match url.split_once("://") {
             None => (local(url).map_err(bad)?, Key::default()),
             Some(("file", path)) => (local(path).map_err(bad)?, Key::default()),
-            Some(("s3", rest)) => {
+            Some((scheme @ ("s3" | "gs" | "az"), rest)) => {
                 let (bucket, prefix) = rest.split_once('/').unwrap_or((rest, ""));
                 if bucket.is_empty() {
                     return Err(bad("no bucket".into()));
                 }
-                let settings = vars.into_iter().filter_map(|(k, v)| {
-                    let key = k.starts_with("AWS_").then(|| k.to_ascii_lowercase())?;
-                    Some((key.parse().ok()?, v))
-                });
-                let builder = settings.fold(
-                    object_store::aws::AmazonS3Builder::new(),
-                    |builder, (key, value)| builder.with_config(key, value),
-                );
-                let s3 = builder
-                    .with_bucket_name(bucket)
-                    .with_retry(object_store::RetryConfig {
-                        max_retries: 3,
-                        retry_timeout: Duration::from_secs(10),
-                        ..Default::default()
-                    })
-                    .build()
-                    .map_err(|e| bad(one_line(&e)))?;
+                let vars: Vec<(String, String)> = vars.into_iter().collect();
+                let store = cloud(scheme, bucket, &vars).map_err(|e| bad(one_line(&e)))?;
                 let prefix =
                     Key::parse(prefix.trim_end_matches('/')).map_err(|e| bad(one_line(&e)))?;
-                (Arc::new(s3), prefix)
+                (store, prefix)
             }
             Some((scheme, _)) => return Err(bad(format!("unknown scheme {scheme}://"))),
         };
@@ -115,6 +139,7 @@ impl Store {
             inner,
             prefix,
             runtime,
+            conditions: OnceLock::new(),
             outage: Duration::from_secs(15 * 60),
         })
     }
@@ -126,23 +151,101 @@ impl Store {
 
     /// Writes `bytes` as the whole object `key`, replacing any.
     pub fn put(&self, key: &str, bytes: Vec<u8>) -> Result<(), StoreError> {
-        let payload = PutPayload::from(bytes);
-        self.call(key, |store, path| {
-            let payload = payload.clone();
-            async move { store.put(&path, payload).await.map(|_| ()) }
-        })
+        self.put_versioned(key, bytes).map(|_| ())
     }
 
     /// The object `key`, `None` when there is none.
     pub fn get(&self, key: &str) -> Result<Option<Vec<u8>>, StoreError> {
-        let got = self.call(key, |store, path| async move {
+        Ok(self.get_versioned(key)?.map(|(bytes, _)| bytes))
+    }
+
+    /// The object `key` and its version, `None` when there is none.
+    pub fn get_versioned(&self, key: &str) -> Result<Option<(Vec<u8>, Version)>, StoreError> {
+        self.call(key, |store, path| async move {
             match store.get(&path).await {
-                Ok(result) => result.bytes().await.map(|b| Some(b.to_vec())),
+                Ok(result) => {
+                    let version = Version(UpdateVersion {
+                        e_tag: result.meta.e_tag.clone(),
+                        version: result.meta.version.clone(),
+                    });
+                    Ok(Some((result.bytes().await?.to_vec(), version)))
+                }
                 Err(object_store::Error::NotFound { .. }) => Ok(None),
                 Err(e) => Err(e),
             }
-        })?;
-        Ok(got)
+        })
+    }
+
+    /// Writes `bytes` as the whole object `key` if `condition` holds, atomically where the
+    /// store honours the condition ([`Store::conditions`]). A call retried after a lost reply
+    /// may find its own write and answer [`Put::Lost`].
+    pub fn put_if(
+        &self,
+        key: &str,
+        bytes: Vec<u8>,
+        condition: Condition,
+    ) -> Result<Put, StoreError> {
+        let payload = PutPayload::from(bytes);
+        let mode = match condition {
+            Condition::Absent => PutMode::Create,
+            Condition::Unchanged(Version(version)) => PutMode::Update(version),
+        };
+        self.call(key, |store, path| {
+            let (payload, mode) = (payload.clone(), mode.clone());
+            async move {
+                use object_store::Error as E;
+                match store.put_opts(&path, payload, mode.into()).await {
+                    Ok(result) => Ok(Put::Done(Version(result.into()))),
+                    Err(E::AlreadyExists { .. } | E::Precondition { .. }) => Ok(Put::Lost),
+                    Err(E::NotImplemented { .. } | E::NotSupported { .. }) => Ok(Put::Unsupported),
+                    Err(e) => Err(e),
+                }
+            }
+        })
+    }
+
+    /// Which conditional puts the store honours, found once by trying them on a scratch
+    /// object: some stores refuse one (the local filesystem cannot replace conditionally), and
+    /// some accept the condition but ignore it, which only a second try shows.
+    pub fn conditions(&self) -> Result<Conditions, StoreError> {
+        if let Some(found) = self.conditions.get() {
+            return Ok(*found);
+        }
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos());
+        let key = format!("conditional-put-probe.{}.{nanos}", std::process::id());
+        let create = matches!(
+            self.put_if(&key, b"1".to_vec(), Condition::Absent)?,
+            Put::Done(_)
+        ) && self.put_if(&key, b"2".to_vec(), Condition::Absent)? == Put::Lost;
+        let update = match self.put_versioned(&key, b"3".to_vec())? {
+            Some(first) => {
+                let unchanged = Condition::Unchanged(first);
+                matches!(
+                    self.put_if(&key, b"4".to_vec(), unchanged.clone())?,
+                    Put::Done(_)
+                ) && self.put_if(&key, b"5".to_vec(), unchanged)? == Put::Lost
+            }
+            None => false,
+        };
+        self.delete(&key)?;
+        Ok(*self
+            .conditions
+            .get_or_init(|| Conditions { create, update }))
+    }
+
+    /// Writes `bytes` as `key`, replacing any; its version if the store gives one.
+    fn put_versioned(&self, key: &str, bytes: Vec<u8>) -> Result<Option<Version>, StoreError> {
+        let payload = PutPayload::from(bytes);
+        self.call(key, |store, path| {
+            let payload = payload.clone();
+            async move {
+                let result = store.put(&path, payload).await?;
+                let known = result.e_tag.is_some() || result.version.is_some();
+                Ok(known.then(|| Version(result.into())))
+            }
+        })
     }
 
     /// The names (without `dir/`) of the objects directly in `dir`, sorted.
@@ -220,6 +323,63 @@ impl Store {
     }
 }
 
+/// The bucket (S3, GCS) or container (Azure) `bucket`, configured by `vars`.
+fn cloud(
+    scheme: &str,
+    bucket: &str,
+    vars: &[(String, String)],
+) -> object_store::Result<Arc<dyn ObjectStore>> {
+    use object_store::{aws, azure, gcp};
+    // Short of the outage allowance: a call that gives up here is retried by [`Store::call`].
+    let retry = object_store::RetryConfig {
+        max_retries: 3,
+        retry_timeout: Duration::from_secs(10),
+        ..Default::default()
+    };
+    let store: Arc<dyn ObjectStore> = match scheme {
+        "s3" => Arc::new(
+            settings(vars, "AWS_")
+                .fold(aws::AmazonS3Builder::new(), |b, (k, v)| b.with_config(k, v))
+                .with_bucket_name(bucket)
+                .with_retry(retry)
+                .build()?,
+        ),
+        "gs" => Arc::new(
+            settings(vars, "GOOGLE_")
+                .fold(gcp::GoogleCloudStorageBuilder::new(), |b, (k, v)| {
+                    b.with_config(k, v)
+                })
+                .with_bucket_name(bucket)
+                .with_retry(retry)
+                .build()?,
+        ),
+        _ => Arc::new(
+            settings(vars, "AZURE_")
+                .fold(azure::MicrosoftAzureBuilder::new(), |b, (k, v)| {
+                    b.with_config(k, v)
+                })
+                .with_container_name(bucket)
+                .with_retry(retry)
+                .build()?,
+        ),
+    };
+    Ok(store)
+}
+
+/// The variables named `PREFIX...` that parse as a builder's keys (lowercased, as
+/// `object_store`'s `from_env` reads them).
+fn settings<'a, K: FromStr>(
+    vars: &'a [(String, String)],
+    prefix: &'a str,
+) -> impl Iterator<Item = (K, &'a str)> + 'a {
+    vars.iter().filter_map(move |(name, value)| {
+        let key = name
+            .starts_with(prefix)
+            .then(|| name.to_ascii_lowercase())?;
+        Some((key.parse().ok()?, value.as_str()))
+    })
+}
+
 /// A local folder as a store (created if missing).
 fn local(path: &str) -> Result<Arc<dyn ObjectStore>, String> {
     if path.is_empty() {
@@ -231,18 +391,30 @@ fn local(path: &str) -> Result<Arc<dyn ObjectStore>, String> {
     Ok(Arc::new(fs))
 }
 
-/// Errors retrying cannot fix: a bad request, credentials or permissions.
+/// Errors retrying cannot fix: a bad request, credentials or permissions, a missing bucket
+/// (a missing object is an answer, not an error), or any other 4xx answer of the server's.
+/// What may pass: the server unreachable or answering 5xx.
 fn is_permanent(e: &object_store::Error) -> bool {
     use object_store::Error as E;
     matches!(
         e,
         E::InvalidPath { .. }
+            | E::NotFound { .. }
             | E::NotSupported { .. }
             | E::NotImplemented { .. }
             | E::PermissionDenied { .. }
             | E::Unauthenticated { .. }
             | E::UnknownConfigurationKey { .. }
-    )
+    ) || client_error(e)
+}
+
+/// Whether the server answered with a 4xx status: `object_store` gives other statuses only in
+/// its message ("... status code: 400 Bad Request ..."), so an unreadable one counts as not.
+fn client_error(e: &object_store::Error) -> bool {
+    let text = one_line(e);
+    text.split("status code: ")
+        .skip(1)
+        .any(|rest| rest.starts_with('4'))
 }
 
 /// `e` and its sources on one line.

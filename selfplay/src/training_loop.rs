@@ -8,7 +8,7 @@
 //! redoes the iterations after its latest checkpoint; readers keep the last metrics record per
 //! iteration.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use rzero_engine::Game;
@@ -211,18 +211,23 @@ fn checkpoint<G: Game, S: Step<G>>(
     i: u64,
 ) -> Result<PathBuf, Error> {
     let dir = run.checkpoint_dir(i);
-    let io = |source| Error::Io {
-        path: dir.clone(),
-        source,
-    };
-    if dir.exists() {
-        // Left by an attempt at this iteration that died before `latest` named it.
-        std::fs::remove_dir_all(&dir).map_err(io)?;
-    }
-    std::fs::create_dir_all(&dir).map_err(io)?;
+    // Anything there was left by an attempt at this iteration that died before `latest` named it.
+    fresh_dir(&dir)?;
     step.save_checkpoint(&dir)?;
     run.set_latest(i)?;
     state.checkpoint = Some(checkpoint_name(i));
     run.write_state(state)?;
     Ok(dir)
+}
+
+/// Makes `dir` an empty directory, removing whatever an earlier attempt left there.
+pub(crate) fn fresh_dir(dir: &Path) -> Result<(), Error> {
+    let io = |source| Error::Io {
+        path: dir.to_owned(),
+        source,
+    };
+    if dir.exists() {
+        std::fs::remove_dir_all(dir).map_err(io)?;
+    }
+    std::fs::create_dir_all(dir).map_err(io)
 }

@@ -13,26 +13,44 @@ fn deploy() -> PathBuf {
 
 /// Every document of every manifest in `deploy/k8s`, with its file's name.
 fn documents() -> Vec<(String, Yaml)> {
-    let mut docs = Vec::new();
     let mut files: Vec<PathBuf> = std::fs::read_dir(deploy().join("k8s"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .collect();
     files.sort();
-    for path in files {
-        let name = path.file_name().unwrap().to_string_lossy().into_owned();
-        assert!(name.ends_with(".yaml"), "{name}: manifests are .yaml");
-        let text = std::fs::read_to_string(&path).unwrap();
-        let parsed = YamlLoader::load_from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
-        for doc in parsed {
+    files.iter().flat_map(|path| documents_of(path)).collect()
+}
+
+/// The documents of the manifest `path`, each with the file's name.
+fn documents_of(path: &Path) -> Vec<(String, Yaml)> {
+    let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    assert!(name.ends_with(".yaml"), "{name}: manifests are .yaml");
+    let text = std::fs::read_to_string(path).unwrap();
+    let parsed = YamlLoader::load_from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+    parsed
+        .into_iter()
+        .map(|doc| {
             assert!(
                 doc["kind"].as_str().is_some(),
                 "{name}: a document without a kind"
             );
-            docs.push((name.clone(), doc));
-        }
-    }
-    docs
+            (name.clone(), doc)
+        })
+        .collect()
+}
+
+/// The string pairs of a mapping (a ConfigMap's `data`, a Secret's `stringData`).
+fn pairs(map: &Yaml) -> HashMap<String, String> {
+    map.as_hash()
+        .into_iter()
+        .flatten()
+        .map(|(k, v)| {
+            (
+                k.as_str().unwrap().to_owned(),
+                v.as_str().unwrap().to_owned(),
+            )
+        })
+        .collect()
 }
 
 fn named<'a>(docs: &'a [(String, Yaml)], kind: &str, name: &str) -> &'a Yaml {
@@ -74,17 +92,7 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
     let docs = documents();
     let image = image_built();
     let config = named(&docs, "ConfigMap", "rzero-run");
-    let vars: HashMap<String, String> = config["data"]
-        .as_hash()
-        .unwrap()
-        .iter()
-        .map(|(k, v)| {
-            (
-                k.as_str().unwrap().to_owned(),
-                v.as_str().unwrap().to_owned(),
-            )
-        })
-        .collect();
+    let vars = pairs(&config["data"]);
     let secret = named(&docs, "Secret", "rzero-store");
     for key in ["AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY"] {
         assert!(
@@ -169,4 +177,65 @@ fn the_dockerfile_ships_the_workspace_binaries() {
         );
     }
     assert!(dockerfile.contains("ENTRYPOINT [\"selfplay\"]"));
+}
+
+/// Whether `object_store`'s builder for the run URL's scheme reads the variable `name` (as
+/// the run store passes it: the scheme's prefix, lowercased).
+fn store_reads(scheme: &str, name: &str) -> bool {
+    use object_store::{aws, azure, gcp};
+    let key = name.to_ascii_lowercase();
+    match scheme {
+        "s3" => name.starts_with("AWS_") && key.parse::<aws::AmazonS3ConfigKey>().is_ok(),
+        "gs" => name.starts_with("GOOGLE_") && key.parse::<gcp::GoogleConfigKey>().is_ok(),
+        "az" => name.starts_with("AZURE_") && key.parse::<azure::AzureConfigKey>().is_ok(),
+        _ => panic!("{scheme}: no such store"),
+    }
+}
+
+#[test]
+fn every_store_variant_sets_the_run_and_variables_its_store_reads() {
+    let k8s = documents();
+    let variants = [
+        ("k8s/config.yaml", "s3"),
+        ("cloud/s3.yaml", "s3"),
+        ("cloud/gcs.yaml", "gs"),
+        ("cloud/azure.yaml", "az"),
+    ];
+    let cloud: Vec<String> = std::fs::read_dir(deploy().join("cloud"))
+        .unwrap()
+        .map(|e| format!("cloud/{}", e.unwrap().file_name().to_string_lossy()))
+        .collect();
+    for file in &cloud {
+        assert!(
+            variants.iter().any(|(f, _)| f == file),
+            "{file} is not checked"
+        );
+    }
+    for (file, scheme) in variants {
+        let docs = documents_of(&deploy().join(file));
+        assert_eq!(docs.len(), 2, "{file}: a ConfigMap and a Secret");
+        let config = pairs(&named(&docs, "ConfigMap", "rzero-run")["data"]);
+        let secret = pairs(&named(&docs, "Secret", "rzero-store")["stringData"]);
+        let run = &config["RZERO_RUN"];
+        assert!(run.starts_with(&format!("{scheme}://")), "{file}: {run}");
+        assert!(
+            config["RZERO_GAME"]
+                .parse::<rzero_selfplay::GameKind>()
+                .is_ok()
+        );
+        for name in config.keys().chain(secret.keys()) {
+            assert!(
+                name.starts_with("RZERO_") || store_reads(scheme, name),
+                "{file}: {name} is read by no {scheme}:// store"
+            );
+        }
+        // The roles' arguments name only variables the variant defines.
+        for deployment in ["rzero-learner", "rzero-actors"] {
+            let c =
+                &named(&k8s, "Deployment", deployment)["spec"]["template"]["spec"]["containers"][0];
+            for arg in c["args"].as_vec().unwrap() {
+                expand(arg.as_str().unwrap(), &config);
+            }
+        }
+    }
 }

@@ -1,11 +1,9 @@
 //! Scaled-out runs with real parts: `selfplay learner` and `selfplay actor` as separate
-//! processes over a real S3 server (`s3s-fs`, started by the tests on the loopback interface
-//! over a temporary folder) or over a folder, on tic-tac-toe.
+//! processes over real object-store servers started by the tests on the loopback interface
+//! ([`servers`]: `s3s-fs` for S3, Azurite for Azure) or over a folder, on tic-tac-toe.
 //!
-//! `s3s-fs` must be installed: `cargo install s3s-fs --version 0.14.1 --features binary
-//! --locked` (or point `S3S_FS` at the binary). The tests fail, saying so, without it.
+//! The servers must be installed (`.ci/run` does); the tests fail, saying how, without them.
 
-use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::Mutex;
@@ -25,132 +23,39 @@ use rzero_selfplay::replay::{ChunkSpec, encode_chunk};
 use rzero_selfplay::scaleout::chunk_actor;
 use rzero_selfplay::store::Store;
 use rzero_selfplay::{Config, GameKind};
+use servers::Server;
 use tempfile::TempDir;
 
 mod common;
+mod servers;
 
 /// The processes of one test at a time: the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
-
-const BUCKET: &str = "rzero";
-const KEY: &str = "rzero-test-key";
-const SECRET: &str = "rzero-test-secret";
-
-/// An `s3s-fs` server on 127.0.0.1 over a temporary folder; stopped when dropped.
-struct S3Server {
-    root: TempDir,
-    port: u16,
-    child: Option<Child>,
-}
-
-fn s3s_binary() -> PathBuf {
-    let candidates = std::env::var_os("S3S_FS")
-        .map(PathBuf::from)
-        .into_iter()
-        .chain(std::env::var_os("PATH").into_iter().flat_map(|p| {
-            std::env::split_paths(&p)
-                .map(|d| d.join("s3s-fs"))
-                .collect::<Vec<_>>()
-        }))
-        .chain(std::env::var_os("HOME").map(|h| Path::new(&h).join(".cargo/bin/s3s-fs")));
-    for candidate in candidates {
-        if candidate.is_file() {
-            return candidate;
-        }
-    }
-    panic!(
-        "the S3 tests need the s3s-fs server: `cargo install s3s-fs --version 0.14.1 \
-         --features binary --locked` (or set S3S_FS to its path)"
-    );
-}
-
-impl S3Server {
-    fn start() -> S3Server {
-        let root = tempfile::tempdir().unwrap();
-        std::fs::create_dir(root.path().join(BUCKET)).unwrap();
-        let port = TcpListener::bind("127.0.0.1:0")
-            .unwrap()
-            .local_addr()
-            .unwrap()
-            .port();
-        let mut server = S3Server {
-            root,
-            port,
-            child: None,
-        };
-        server.resume();
-        server
-    }
-
-    /// Starts the server (again) on its port and folder; returns once it accepts connections.
-    fn resume(&mut self) {
-        let child = Command::new(s3s_binary())
-            .args(["--host", "127.0.0.1", "--port", &self.port.to_string()])
-            .args(["--access-key", KEY, "--secret-key", SECRET])
-            .arg(self.root.path())
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("s3s-fs starts");
-        self.child = Some(child);
-        let started = Instant::now();
-        while std::net::TcpStream::connect(("127.0.0.1", self.port)).is_err() {
-            assert!(
-                started.elapsed() < Duration::from_secs(20),
-                "s3s-fs did not start"
-            );
-            std::thread::sleep(Duration::from_millis(50));
-        }
-    }
-
-    /// Stops the server (the store is unreachable until [`S3Server::resume`]).
-    fn stop(&mut self) {
-        if let Some(mut child) = self.child.take() {
-            child.kill().unwrap();
-            child.wait().unwrap();
-        }
-    }
-
-    /// The variables that point a role at this server.
-    fn env(&self) -> Vec<(String, String)> {
-        [
-            ("AWS_ENDPOINT", format!("http://127.0.0.1:{}", self.port)),
-            ("AWS_ALLOW_HTTP", "true".into()),
-            ("AWS_ACCESS_KEY_ID", KEY.into()),
-            ("AWS_SECRET_ACCESS_KEY", SECRET.into()),
-            ("AWS_REGION", "us-east-1".into()),
-        ]
-        .into_iter()
-        .map(|(k, v)| (k.to_owned(), v))
-        .collect()
-    }
-
-    /// Where the objects under `prefix` lie on disk.
-    fn dir(&self, prefix: &str) -> PathBuf {
-        self.root.path().join(BUCKET).join(prefix)
-    }
-}
-
-impl Drop for S3Server {
-    fn drop(&mut self) {
-        self.stop();
-    }
-}
 
 /// A run's URL, the variables its roles need, and where its objects lie on disk.
 struct Run {
     url: String,
     env: Vec<(String, String)>,
-    dir: PathBuf,
+    /// Where its objects lie on disk (`None` on Azurite, which keeps them in a database).
+    dir: Option<PathBuf>,
     scratch: TempDir,
 }
 
 impl Run {
-    fn on_s3(server: &S3Server, prefix: &str) -> Run {
+    fn on_s3(server: &Server, prefix: &str) -> Run {
         Run {
-            url: format!("s3://{BUCKET}/{prefix}"),
+            url: server.url(prefix),
             env: server.env(),
-            dir: server.dir(prefix),
+            dir: Some(server.dir(prefix)),
+            scratch: tempfile::tempdir().unwrap(),
+        }
+    }
+
+    fn on_azure(server: &Server, prefix: &str) -> Run {
+        Run {
+            url: server.url(prefix),
+            env: server.env(),
+            dir: None,
             scratch: tempfile::tempdir().unwrap(),
         }
     }
@@ -159,9 +64,13 @@ impl Run {
         Run {
             url: dir.to_str().unwrap().to_owned(),
             env: Vec::new(),
-            dir: dir.to_owned(),
+            dir: Some(dir.to_owned()),
             scratch: tempfile::tempdir().unwrap(),
         }
+    }
+
+    fn dir(&self) -> &Path {
+        self.dir.as_deref().expect("a run on disk")
     }
 
     fn selfplay(&self, args: &[&str]) -> Command {
@@ -232,7 +141,7 @@ impl Run {
     }
 
     fn state(&self) -> Option<RunState> {
-        let text = std::fs::read_to_string(self.dir.join("state.json")).ok()?;
+        let text = std::fs::read_to_string(self.dir().join("state.json")).ok()?;
         serde_json::from_str(&text).ok()
     }
 
@@ -268,7 +177,7 @@ impl Run {
     }
 
     fn metrics(&self) -> Vec<IterationMetrics> {
-        metrics::read(&self.dir.join("metrics.jsonl")).unwrap()
+        metrics::read(&self.dir().join("metrics.jsonl")).unwrap()
     }
 }
 
@@ -287,7 +196,7 @@ fn finish(child: &mut Child, run: &Run, what: &str) {
 fn assert_plays_perfectly(run: &Run) {
     let state = run.state().unwrap();
     let name = state.checkpoint.expect("a final checkpoint");
-    let dir = run.dir.join("checkpoints").join(name);
+    let dir = run.dir().join("checkpoints").join(name);
     let game = TicTacToe::default();
     let meta = checkpoint::read_meta(&dir).unwrap();
     let device = rzero_engine::network::burn::tensor::Device::flex();
@@ -337,7 +246,7 @@ fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
     }
     let mut seen = std::collections::HashSet::new();
     for i in 0..iterations {
-        let path = run.dir.join(format!("replay/chunk-{i:06}.sources"));
+        let path = run.dir().join(format!("replay/chunk-{i:06}.sources"));
         for name in std::fs::read_to_string(&path).unwrap().lines() {
             assert!(chunk_actor(name).is_some(), "{name}");
             assert!(seen.insert(name.to_owned()), "{name} taken in twice");
@@ -353,7 +262,7 @@ fn assert_nothing_lost_or_doubled(run: &Run, iterations: u64, actors: u64) {
 #[test]
 fn a_learner_and_two_actor_processes_on_s3_reach_perfect_play() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let server = S3Server::start();
+    let server = Server::s3();
     let run = Run::on_s3(&server, "ttt");
     let mut learner = run.learner("learner");
     let mut a = run.actor("a", "a");
@@ -367,7 +276,7 @@ fn a_learner_and_two_actor_processes_on_s3_reach_perfect_play() {
     assert!(fed_by_both, "{:?}", run.metrics());
     assert!(run.log("a").contains("the run is over"), "{}", run.log("a"));
     assert!(
-        !run.dir.join("lease.json").exists(),
+        !run.dir().join("lease.json").exists(),
         "the lease is given up"
     );
     assert_plays_perfectly(&run);
@@ -376,7 +285,7 @@ fn a_learner_and_two_actor_processes_on_s3_reach_perfect_play() {
 #[test]
 fn killed_actors_and_learners_and_a_stopped_store_lose_nothing() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let mut server = S3Server::start();
+    let mut server = Server::s3();
     let run = Run::on_s3(&server, "faults");
     let mut learner = run.learner("learner");
     let mut a = run.actor("a", "a");
@@ -423,7 +332,7 @@ fn a_second_learner_on_a_run_is_refused() {
     let run = Run::in_folder(&dir.path().join("run"));
     let mut first = run.learner("first");
     let started = Instant::now();
-    while !run.dir.join("config.toml").exists() {
+    while !run.dir().join("config.toml").exists() {
         assert!(
             started.elapsed() < Duration::from_secs(60),
             "{}",
@@ -446,8 +355,8 @@ fn a_second_learner_on_a_run_is_refused() {
 #[test]
 fn the_store_rides_out_an_s3_outage_and_skips_nothing() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let mut server = S3Server::start();
-    let url = format!("s3://{BUCKET}/objects");
+    let mut server = Server::s3();
+    let url = server.url("objects");
     let store = Store::open_with(&url, server.env()).unwrap();
     store.put("a/x.bin", b"one".to_vec()).unwrap();
     assert_eq!(store.get("a/x.bin").unwrap().as_deref(), Some(&b"one"[..]));
@@ -472,7 +381,7 @@ fn damaged_and_foreign_chunks_are_skipped_and_counted() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let run = Run::in_folder(&dir.path().join("run"));
-    let actors = run.dir.join("replay/actors");
+    let actors = run.dir().join("replay/actors");
     std::fs::create_dir_all(&actors).unwrap();
     let c4 = rzero_games::connect4::Connect4::default();
     let foreign = common::random_samples(&c4, 2, 1);
@@ -501,4 +410,127 @@ fn damaged_and_foreign_chunks_are_skipped_and_counted() {
     let log = run.log("learner");
     assert!(log.contains("replay chunk is for connect4"), "{log}");
     assert!(log.contains("bad replay chunk"), "{log}");
+}
+
+/// A short run: 2 iterations of 50 games (two chunks of 25 from an actor).
+const SHORT: &str = "[game]\nname = \"tictactoe\"\n[run]\niterations = 2\n\
+                     [selfplay]\ngames_per_iteration = 50\n";
+
+#[test]
+fn a_learner_and_an_actor_on_azure_train_and_publish() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let server = Server::azure();
+    let run = Run::on_azure(&server, "ttt");
+    let mut learner = run.learner_of(SHORT, "learner");
+    let mut actor = run.actor("a", "a");
+    finish(&mut learner, &run, "learner");
+    finish(&mut actor, &run, "actor");
+    // Read back from the container, as a copy of the run out of it would.
+    let store = Store::open_with(&run.url, server.env_in_process()).unwrap();
+    let state: RunState =
+        serde_json::from_slice(&store.get("state.json").unwrap().unwrap()).unwrap();
+    assert_eq!(state.iteration, 2);
+    let name = state.checkpoint.expect("a checkpoint");
+    let latest = store.get("latest").unwrap().unwrap();
+    assert_eq!(String::from_utf8_lossy(&latest).trim(), name);
+    let files = store.list(&format!("checkpoints/{name}")).unwrap();
+    assert!(files.iter().any(|f| f == "meta.json"), "{files:?}");
+    let jsonl = run.scratch.path().join("metrics.jsonl");
+    std::fs::write(&jsonl, store.get("metrics.jsonl").unwrap().unwrap()).unwrap();
+    let records = metrics::read(&jsonl).unwrap();
+    for i in 0..2 {
+        let r = records.iter().rev().find(|r| r.iteration == i).unwrap();
+        assert!(r.games >= 50 && r.actors == Some(1), "{r:?}");
+        let sources = store
+            .get(&format!("replay/chunk-{i:06}.sources"))
+            .unwrap()
+            .unwrap();
+        let names = String::from_utf8(sources).unwrap();
+        assert!(
+            names.lines().all(|n| chunk_actor(n) == Some("a")),
+            "{names}"
+        );
+    }
+    assert_eq!(
+        store.get("lease.json").unwrap(),
+        None,
+        "the lease is given up"
+    );
+}
+
+/// Two learners of `run` started at the same moment: exactly one takes the lease, the other
+/// refuses in one line.
+fn assert_one_of_two_learners_starts(run: &Run) {
+    let mut learners = [run.learner_of(SHORT, "one"), run.learner_of(SHORT, "two")];
+    let started = Instant::now();
+    let refused = loop {
+        let exited: Vec<usize> = (0..2)
+            .filter(|&i| learners[i].try_wait().unwrap().is_some())
+            .collect();
+        if let [i] = exited[..] {
+            break i;
+        }
+        assert!(exited.is_empty(), "both stopped\n{}", run.logs());
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "neither refused\n{}",
+            run.logs()
+        );
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    // The winner goes on (it waits for games that no actor plays) until stopped.
+    std::thread::sleep(Duration::from_secs(1));
+    let winner = 1 - refused;
+    assert!(
+        learners[winner].try_wait().unwrap().is_none(),
+        "{}",
+        run.logs()
+    );
+    learners[winner].kill().unwrap();
+    learners[winner].wait().unwrap();
+    let status = learners[refused].wait().unwrap();
+    let log = run.log(["one", "two"][refused]);
+    assert_eq!(status.code(), Some(1), "{log}");
+    assert_eq!(log.lines().count(), 1, "{log}");
+    assert!(log.contains("already has a learner"), "{log}");
+}
+
+#[test]
+fn of_two_learners_started_at_once_on_a_folder_one_wins() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    assert_one_of_two_learners_starts(&Run::in_folder(&dir.path().join("run")));
+}
+
+#[test]
+fn of_two_learners_started_at_once_on_azure_one_wins() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let server = Server::azure();
+    assert_one_of_two_learners_starts(&Run::on_azure(&server, "race"));
+}
+
+#[test]
+fn resuming_with_a_different_config_is_refused_and_with_the_same_goes_on() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let run = Run::in_folder(&dir.path().join("run"));
+    let one = "[game]\nname = \"tictactoe\"\n[run]\niterations = 1\n\
+               [selfplay]\ngames_per_iteration = 25\n";
+    let mut learner = run.learner_of(one, "first");
+    let mut actor = run.actor("a", "a");
+    finish(&mut learner, &run, "learner");
+    finish(&mut actor, &run, "actor");
+    let changed = format!("{one}[training]\nbatch_size = 17\n");
+    let status = run.learner_of(&changed, "changed").wait().unwrap();
+    let log = run.log("changed");
+    assert_eq!(status.code(), Some(1), "{log}");
+    assert_eq!(log.lines().count(), 1, "{log}");
+    assert!(
+        log.contains("training.batch_size = 64") && log.contains("sets 17"),
+        "{log}"
+    );
+    // At once: the refused learner gave the lease up. The run's budget is spent.
+    let mut same = run.learner_of(one, "same");
+    finish(&mut same, &run, "the same config");
+    assert!(run.log("same").contains("resuming"), "{}", run.log("same"));
 }

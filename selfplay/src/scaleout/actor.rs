@@ -23,11 +23,13 @@ use crate::replay::{ChunkSpec, encode_chunk};
 use crate::seed::{self, Stream};
 use crate::step::TrainError;
 use crate::store::Store;
+use crate::training_loop::fresh_dir;
 
 /// What `selfplay actor` was asked to do (its flags).
 #[derive(Clone, PartialEq, Debug, clap::Args)]
 pub struct ActorOptions {
-    /// The run: a folder, file://PATH or s3://BUCKET/PREFIX.
+    /// The run: a folder, file://PATH, s3://BUCKET/PREFIX, gs://BUCKET/PREFIX or
+    /// az://CONTAINER/PREFIX.
     #[arg(long, value_name = "URL")]
     pub run: String,
     /// The actor's name (letters, digits, '-', '_'; default: the host name).
@@ -42,7 +44,8 @@ pub struct ActorOptions {
     /// Worker threads (default: the run's selfplay.threads).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Where fetched checkpoints are kept (default: under the temporary folder).
+    /// Where the checkpoint playing is fetched to, emptied for each new one (default: under
+    /// the temporary folder).
     #[arg(long, value_name = "DIR")]
     pub cache: Option<PathBuf>,
 }
@@ -192,7 +195,7 @@ impl Actor {
         Ok(())
     }
 
-    /// Where fetched checkpoints are kept.
+    /// Where the checkpoint playing is fetched to.
     fn cache(&self) -> PathBuf {
         self.options.cache.clone().unwrap_or_else(|| {
             std::env::temp_dir().join(format!("rzero-actor-{}-{}", self.id, std::process::id()))
@@ -230,20 +233,14 @@ impl Actor {
         if playing.checkpoint.as_deref() == Some(name.as_str()) || name.contains(['/', '\\']) {
             return Ok(());
         }
-        let cache = self.cache();
-        let dir = cache.join(&name);
-        let io = |source| Error::Io {
-            path: dir.clone(),
-            source,
-        };
-        if cache.exists() {
-            std::fs::remove_dir_all(&cache).map_err(io)?;
-        }
-        std::fs::create_dir_all(&dir).map_err(io)?;
+        // The cache holds the checkpoint playing: the one before goes.
+        let dir = self.cache();
+        fresh_dir(&dir)?;
         let prefix = format!("checkpoints/{name}");
         for file in self.store.list(&prefix)? {
             if let Some(bytes) = self.store.get(&format!("{prefix}/{file}"))? {
-                std::fs::write(dir.join(&file), bytes).map_err(io)?;
+                let path = dir.join(&file);
+                std::fs::write(&path, bytes).map_err(|source| Error::Io { path, source })?;
             }
         }
         let device = playing.net.device().clone();

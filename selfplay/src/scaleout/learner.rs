@@ -3,6 +3,7 @@
 //! chunks, and uploads every chunk, metrics record and checkpoint as the training loop writes
 //! them.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Duration;
@@ -15,7 +16,7 @@ use super::Ingest;
 use super::lease::Lease;
 use super::mirror::{Mirror, fetch_run, upload};
 use crate::app::{ForGame, for_game, train_step};
-use crate::config::{self, Overrides};
+use crate::config::{self, Config, Overrides};
 use crate::error::Error;
 use crate::iteration::AlphaZeroStep;
 use crate::rundir;
@@ -44,14 +45,13 @@ pub struct LearnerOptions {
 pub fn run_learner(options: LearnerOptions, visible: bool) -> Result<(), Error> {
     let store = Arc::new(Store::open(&options.run)?);
     let lease = Lease::acquire(store.clone(), Store::open(&options.run)?, options.lease_ttl)?;
-    let work = options.work.clone().unwrap_or_else(|| {
-        let name = format!("rzero-learner-{:016x}", fnv1a64(options.run.as_bytes()));
-        std::env::temp_dir().join(name)
-    });
-    clear_work(&work)?;
-    let session = match store.get("state.json")? {
-        Some(state) => resume(&store, &work, state, &options.overrides)?,
-        None => create(&store, &work, &options)?,
+    let session = match open_session(&store, &options) {
+        Ok(session) => session,
+        Err(e) => {
+            // Refused before training: the next learner need not wait for the lease.
+            let _ = lease.release();
+            return Err(e);
+        }
     };
     let job = Learner {
         session,
@@ -61,6 +61,19 @@ pub fn run_learner(options: LearnerOptions, visible: bool) -> Result<(), Error> 
         visible,
     };
     for_game(&job.session.config.clone(), job)
+}
+
+/// The run in the store, created or resumed in a fresh working copy.
+fn open_session(store: &Store, options: &LearnerOptions) -> Result<Session, Error> {
+    let work = options.work.clone().unwrap_or_else(|| {
+        let name = format!("rzero-learner-{:016x}", fnv1a64(options.run.as_bytes()));
+        std::env::temp_dir().join(name)
+    });
+    clear_work(&work)?;
+    match store.get("state.json")? {
+        Some(state) => resume(store, &work, state, options),
+        None => create(store, &work, options),
+    }
 }
 
 /// Empties the working copy: the store is the truth. Refuses a folder that holds something
@@ -100,10 +113,13 @@ fn resume(
     store: &Store,
     work: &Path,
     state: Vec<u8>,
-    overrides: &Overrides,
+    options: &LearnerOptions,
 ) -> Result<Session, Error> {
     fetch_run(store, work, state)?;
-    let resumed = rundir::resume(work, overrides)?;
+    let resumed = rundir::resume(work, &options.overrides)?;
+    if let Some(file) = &options.config_file {
+        same_run(store, &resumed.config, file, &options.overrides)?;
+    }
     upload(store, work, &resumed.run.config_path())?;
     eprintln!(
         "selfplay: learner: resuming {} at iteration {}",
@@ -115,6 +131,58 @@ fn resume(
         config: resumed.config,
         state: resumed.state,
     })
+}
+
+/// Refuses a `--config` on resuming unless it (with the flags) is the run's configuration, so a
+/// changed file is never silently ignored; restarting a learner with its first arguments
+/// passes.
+fn same_run(store: &Store, run: &Config, file: &Path, overrides: &Overrides) -> Result<(), Error> {
+    let given = config::resolve(Some(file), overrides)?;
+    let Some((key, ours, theirs)) = first_difference(run, &given) else {
+        return Ok(());
+    };
+    Err(Error::Role(format!(
+        "{}: resuming a run with {key} = {ours}, but {} sets {theirs}; resume without --config \
+         (--iterations, --hours and --threads still apply) or start a new run",
+        store.url(),
+        file.display()
+    )))
+}
+
+/// The first key (dotted, in order) whose value differs between `a` and `b`, with both values
+/// (`none` where one lacks it).
+fn first_difference(a: &Config, b: &Config) -> Option<(String, String, String)> {
+    let (a, b) = (flatten(a), flatten(b));
+    let keys: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    let value = |map: &BTreeMap<String, String>, key: &str| {
+        map.get(key).cloned().unwrap_or_else(|| "none".into())
+    };
+    keys.into_iter()
+        .find(|k| a.get(*k) != b.get(*k))
+        .map(|k| (k.clone(), value(&a, k), value(&b, k)))
+}
+
+/// Every leaf of `config` as a dotted key and its TOML value.
+fn flatten(config: &Config) -> BTreeMap<String, String> {
+    fn walk(prefix: &str, table: &toml::Table, out: &mut BTreeMap<String, String>) {
+        for (key, value) in table {
+            let key = if prefix.is_empty() {
+                key.clone()
+            } else {
+                format!("{prefix}.{key}")
+            };
+            match value {
+                toml::Value::Table(inner) => walk(&key, inner, out),
+                leaf => {
+                    out.insert(key, leaf.to_string());
+                }
+            }
+        }
+    }
+    let table = toml::Table::try_from(config).expect("a Config always serializes to TOML");
+    let mut out = BTreeMap::new();
+    walk("", &table, &mut out);
+    out
 }
 
 /// The learner's training, once the game is known.
