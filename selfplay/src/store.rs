@@ -392,8 +392,8 @@ fn local(path: &str) -> Result<Arc<dyn ObjectStore>, String> {
 }
 
 /// Errors retrying cannot fix: a bad request, credentials or permissions, a missing bucket
-/// (a missing object is an answer, not an error), or any other 4xx answer of the server's.
-/// What may pass: the server unreachable or answering 5xx.
+/// (a missing object is an answer, not an error), or any other 4xx or 501 (not implemented)
+/// answer of the server's. What may pass: the server unreachable or answering another 5xx.
 fn is_permanent(e: &object_store::Error) -> bool {
     use object_store::Error as E;
     matches!(
@@ -408,13 +408,14 @@ fn is_permanent(e: &object_store::Error) -> bool {
     ) || client_error(e)
 }
 
-/// Whether the server answered with a 4xx status: `object_store` gives other statuses only in
-/// its message ("... status code: 400 Bad Request ..."), so an unreadable one counts as not.
+/// Whether the server answered with a 4xx or 501 status: `object_store` gives such statuses
+/// only in its message ("... status code: 400 Bad Request ..."), so an unreadable one counts as
+/// not.
 fn client_error(e: &object_store::Error) -> bool {
     let text = one_line(e);
     text.split("status code: ")
         .skip(1)
-        .any(|rest| rest.starts_with('4'))
+        .any(|rest| rest.starts_with('4') || rest.starts_with("501"))
 }
 
 /// `e` and its sources on one line.

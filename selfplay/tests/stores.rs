@@ -126,7 +126,7 @@ fn a_gcs_bucket_lists_and_gets_its_objects() {
     );
     assert_eq!(
         store.get("config.toml").unwrap().as_deref(),
-        Some(&seed[0].1[..])
+        Some(seed[0].1)
     );
     assert_eq!(store.get("state.json").unwrap(), None);
     // The emulator's XML API takes no uploads: a put fails, in one line naming the object.
