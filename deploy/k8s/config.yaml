@@ -1,6 +1,5 @@
-# Where the run lives and how to reach the store. For AWS S3 set RZERO_RUN to
-# s3://YOUR-BUCKET/PREFIX, AWS_REGION to the bucket's region, and drop AWS_ENDPOINT and
-# AWS_ALLOW_HTTP.
+# Where the run lives and how to reach the store: here the MinIO of minio.yaml. For a cloud
+# bucket (AWS S3, Google Cloud Storage, Azure) use one of ../cloud/*.yaml instead.
 apiVersion: v1
 kind: ConfigMap
 metadata:
