@@ -143,15 +143,17 @@ pub fn load<G: Game>(
     Ok((net, meta))
 }
 
-/// Resumes training from the checkpoint at `dir` (see [`load`] for the checks), with its
-/// optimizer state when it has one, on the CPU.
+/// Resumes training from the checkpoint at `dir` (see [`load`] for the checks) on `device`,
+/// with its optimizer state when it has one. A checkpoint written on any device resumes on any
+/// other: its files hold host data only.
 pub fn resume<G: Game>(
     dir: &Path,
     game: &G,
     expected: &NetConfig,
     config: TrainConfig,
+    device: &Device,
 ) -> Result<(Trainer, CheckpointMeta), NetError> {
-    let (net, meta) = load(dir, game, expected, &Device::flex())?;
+    let (net, meta) = load(dir, game, expected, device)?;
     let path = dir.join(OPTIMIZER_FILE);
     let corrupt = |e: String| NetError(format!("corrupt optimizer state {}: {e}", path.display()));
     let optim = match fs::read(&path) {

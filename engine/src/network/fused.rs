@@ -3,8 +3,8 @@
 //! In eval mode batch norm is an affine map per channel, so it merges into the preceding
 //! convolution's weights and a bias: one pass over the activations per layer instead of two,
 //! and never an autodiff graph. On the CPU the folded weights are packed for the hand-written
-//! kernels of [`super::cpu`]; on any other device they run as a plain tensor program on the
-//! device the weights live on.
+//! kernels of [`super::cpu`]; on any other device (wgpu, CUDA, ROCm) they run as a plain Burn
+//! tensor program on the device the weights live on, a batch at a time.
 
 use std::sync::Arc;
 
@@ -15,6 +15,7 @@ use burn::tensor::{Device, Tensor, TensorData};
 
 use super::config::NetConfig;
 use super::cpu::{CpuNet, HostConv, HostLinear, HostNet};
+use super::device::is_cpu;
 use super::kernels::Isa;
 use super::layers::{Taps, host_vec, input_rows, weight_matrix};
 use super::model::{ConvBn, Net};
@@ -41,7 +42,7 @@ impl InferenceNet {
     /// Folds `net` (in any mode: its running statistics are used) onto `device`: the CPU kernels
     /// for the CPU device, tensor operations elsewhere.
     pub fn from_net(net: &Net, device: &Device) -> InferenceNet {
-        if device.clone().inner() == Device::flex() {
+        if is_cpu(device) {
             InferenceNet::on_cpu(net, Isa::detect())
         } else {
             InferenceNet::tensor_program(net, device)
@@ -93,7 +94,7 @@ impl InferenceNet {
 
     /// [`InferenceNet::predict`] with the batch split over up to `threads` threads (the rayon
     /// pool's, which keep their buffers between calls), each running its share through the
-    /// network.
+    /// network. A device other than the CPU takes the batch whole.
     pub fn predict_threads(
         &self,
         inputs: &[f32],
@@ -101,7 +102,7 @@ impl InferenceNet {
         threads: usize,
     ) -> (Vec<f32>, Vec<f32>) {
         let threads = threads.clamp(1, n.max(1));
-        if threads == 1 {
+        if threads == 1 || !is_cpu(&self.device) {
             return self.predict(inputs, n);
         }
         let (len, a) = (self.config.input.len(), self.config.num_actions);
@@ -276,7 +277,7 @@ impl TensorNet {
             value_fc: Dense::new(&f.value_fc, device),
             value_out: Dense::new(&f.value_out, device),
             chunk_taps: Taps::new(
-                Taps::chunk_positions(f.config.input),
+                Taps::chunk_positions(f.config.input, device),
                 f.config.input,
                 device,
             ),

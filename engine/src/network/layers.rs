@@ -6,15 +6,22 @@
 //! weight matrix; a 1x1 convolution is a plain product. Measured on the CPU backend, this runs the
 //! tower about 1.5x faster than its per-image convolution kernel, because each layer is one large
 //! matrix product; it is made of ordinary tensor ops, so any device runs it and autodiff trains
-//! it. Batch norm over rows normalises per channel, exactly as over NCHW images.
+//! it. Batch norm over rows normalises per channel, exactly as over NCHW images. On the CPU the
+//! rows go through in cache-sized chunks; on a GPU in chunks as large as a batch.
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
+use super::device::is_cpu;
 use crate::game::Shape;
 
-/// Gathered rows per matrix product: big enough for an efficient product, small enough that the
-/// gathered `[rows, 9 * C]` block stays in a core's cache.
+/// Gathered rows per matrix product on the CPU: big enough for an efficient product, small
+/// enough that the gathered `[rows, 9 * C]` block stays in a core's cache.
 pub const CHUNK_ROWS: usize = 2048;
+
+/// Gathered rows per matrix product on other devices, which want few, large dispatches: a
+/// whole self-play or training batch in one product per layer, up to a gather of 1.2 GB at 256
+/// channels (300 MB at 64).
+pub const DEVICE_CHUNK_ROWS: usize = 1 << 17;
 
 /// The neighbour gather of a batch of `n` positions, split into chunks of whole positions.
 #[derive(Clone, Debug)]
@@ -30,7 +37,7 @@ impl Taps {
     /// The gather for `n` positions of `shape` on `device`.
     pub fn new(n: usize, shape: Shape, device: &Device) -> Taps {
         let cells = shape.cells();
-        let per_chunk = Taps::chunk_positions(shape).min(n.max(1));
+        let per_chunk = Taps::chunk_positions(shape, device).min(n.max(1));
         let rest = n % per_chunk;
         Taps {
             n,
@@ -41,9 +48,15 @@ impl Taps {
         }
     }
 
-    /// Whole positions per chunk for `shape`: [`CHUNK_ROWS`] cells' worth, at least one.
-    pub fn chunk_positions(shape: Shape) -> usize {
-        (CHUNK_ROWS / shape.cells()).max(1)
+    /// Whole positions per chunk for `shape` on `device`: [`CHUNK_ROWS`] cells' worth on the
+    /// CPU, [`DEVICE_CHUNK_ROWS`] elsewhere, at least one.
+    pub fn chunk_positions(shape: Shape, device: &Device) -> usize {
+        let rows = if is_cpu(device) {
+            CHUNK_ROWS
+        } else {
+            DEVICE_CHUNK_ROWS
+        };
+        (rows / shape.cells()).max(1)
     }
 
     /// Positions in the batch.

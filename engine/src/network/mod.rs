@@ -10,12 +10,15 @@
 //! - [`evaluator`]: [`NetEvaluator`], the batched, masked, cached [`crate::Evaluator`];
 //! - [`train`]: the loss, optimizers and the [`Trainer`];
 //! - [`checkpoint`]: atomic checkpoint directories with checked metadata;
-//! - [`allocator`]: [`tune_allocator`], which keeps the allocator from page-faulting every pass.
+//! - [`allocator`]: [`tune_allocator`], which keeps the allocator from page-faulting every pass;
+//! - [`device`]: [`DeviceChoice`], the device a person names (`cpu`, `wgpu`, `cuda:1`), and
+//!   the Burn device it opens.
 //!
-//! Models carry no backend type: the device is picked at run time (`Device::flex()` on the CPU by
-//! default), so a GPU build only changes the device passed in.
+//! Models carry no backend type: the device is picked at run time (the CPU by default, a GPU
+//! backend where the binary was built with its feature), so a GPU build only changes the device
+//! passed in.
 //!
-//! Modules depend downwards only: `error` and `config` at the bottom, then `kernels`,
+//! Modules depend downwards only: `error`, `config` and `device` at the bottom, then `kernels`,
 //! `winograd`, `cpu`, `layers`, `model`, `fused`, `train`, `checkpoint`, and `cache` and
 //! `evaluator` on top.
 
@@ -27,6 +30,7 @@ pub mod cache;
 pub mod checkpoint;
 pub mod config;
 mod cpu;
+pub mod device;
 mod error;
 pub mod evaluator;
 pub mod fused;
@@ -40,6 +44,7 @@ pub use allocator::tune_allocator;
 pub use cache::EvalCache;
 pub use checkpoint::{CheckpointMeta, config_hash};
 pub use config::{NetConfig, NetSize};
+pub use device::{DeviceChoice, DeviceError};
 pub use error::NetError;
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
