@@ -62,6 +62,8 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
             overrides,
         } => {
             let config = config::resolve(config_file.as_deref(), &overrides)?;
+            // A device that cannot be opened fails before the run directory exists.
+            config.run.device.open()?;
             let run = rundir::create(&out, &config)?;
             eprintln!(
                 "selfplay: created run {} ({}, config hash {})",
@@ -73,6 +75,10 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
             train(Session { run, config, state }, progress)
         }
         Command::Resume { dir, overrides } => {
+            // ... and before the run's config records it.
+            if let Some(device) = overrides.device {
+                device.open()?;
+            }
             let resumed = rundir::resume(&dir, &overrides)?;
             for path in &resumed.cleaned {
                 eprintln!("selfplay: removed stale temporary file {}", path.display());

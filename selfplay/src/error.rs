@@ -14,6 +14,9 @@ pub enum Error {
     /// A bad configuration or flag.
     #[error(transparent)]
     Config(#[from] ConfigError),
+    /// The device named by `--device` or `run.device` cannot be opened.
+    #[error(transparent)]
+    Device(#[from] rzero_engine::network::DeviceError),
     /// A run directory that cannot be created, resumed or read.
     #[error(transparent)]
     RunDir(#[from] RunDirError),

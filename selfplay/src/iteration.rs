@@ -18,6 +18,7 @@ use rand::rngs::SmallRng;
 use rzero_engine::network::checkpoint;
 use rzero_engine::network::{
     EvalOptions, InferenceNet, NetConfig, NetEvaluator, OptimizerKind, SymmetryUse, TrainConfig,
+    Trainer,
 };
 use rzero_engine::oracle::Oracle;
 use rzero_engine::run::metrics::IterationMetrics;
@@ -41,7 +42,7 @@ fn checkpoint_error(path: &Path) -> impl FnOnce(rzero_engine::network::NetError)
 pub struct AlphaZeroStep<G: Game> {
     game: G,
     net_config: NetConfig,
-    trainer: rzero_engine::network::Trainer,
+    trainer: Trainer,
     /// The network self-play uses (the last accepted one under gating).
     best: InferenceNet,
     config_hash: String,
@@ -117,7 +118,7 @@ fn net_config<G: Game>(game: &G, config: &Config) -> NetConfig {
 }
 
 /// The optimizer settings of `config.training` at learning rate `lr` (constant: the run's
-/// schedule is per iteration, applied by [`rzero_engine::network::Trainer::set_learning_rate`]).
+/// schedule is per iteration, applied by [`Trainer::set_learning_rate`]).
 pub(crate) fn train_config(config: &Config, lr: f64) -> TrainConfig {
     let t = &config.training;
     let optimizer = match t.optimizer {
@@ -146,15 +147,17 @@ impl<G: Oracle> AlphaZeroStep<G> {
         let net_config = net_config(game, config);
         // Each iteration sets its own rate before it trains (`train`).
         let tc = train_config(config, config.training.learning_rate);
+        // Training runs on the device, and so does the self-play net taken from it.
+        let device = config.run.device.open()?;
         let (trainer, iteration) = match checkpoint {
             Some(dir) => {
-                let (trainer, meta) = checkpoint::resume(dir, game, &net_config, tc)
+                let (trainer, meta) = checkpoint::resume(dir, game, &net_config, tc, &device)
                     .map_err(checkpoint_error(dir))?;
                 (trainer, meta.iteration)
             }
             None => {
-                let trainer = rzero_engine::network::Trainer::new(net_config, tc, config.run.seed)?;
-                (trainer, 0)
+                let seed = config.run.seed;
+                (Trainer::on_device(net_config, tc, seed, device)?, 0)
             }
         };
         Ok(AlphaZeroStep {
@@ -344,7 +347,7 @@ impl Trained {
 /// Runs `steps` gradient steps on the window at this iteration's learning rate, then measures
 /// the network's policy entropy and value accuracy on one more batch.
 fn train<G: Game>(
-    trainer: &mut rzero_engine::network::Trainer,
+    trainer: &mut Trainer,
     ctx: &IterationContext<'_, G>,
     steps: usize,
 ) -> Result<Trained, TrainError> {

@@ -3,7 +3,8 @@
 //! ```text
 //! selfplay --game <tictactoe|connect4|go> [--size N] [--komi K] --out RUN_DIR
 //!          [--config FILE.toml] [--iterations N | --hours H] [--threads T] [--seed S]
-//! selfplay resume RUN_DIR [--iterations N | --hours H] [--threads T]
+//!          [--device DEVICE]
+//! selfplay resume RUN_DIR [--iterations N | --hours H] [--threads T] [--device DEVICE]
 //! selfplay td0 --out DIR [--games N] [--alpha A] [--epsilon E] [--eval-every N] [--seed S]
 //! selfplay plot RUN_DIR
 //! selfplay learner --run URL [--game G ... as a start] [--work DIR] [--max-staleness N]
@@ -22,6 +23,8 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
+use rzero_engine::network::device::DEVICE_HELP;
+use rzero_engine::network::DeviceChoice;
 use rzero_engine::td::TdConfig;
 use rzero_selfplay::app::{self, Command};
 use rzero_selfplay::scaleout::{ActorOptions, LearnerOptions};
@@ -71,7 +74,8 @@ struct DefineArgs {
     seed: Option<u64>,
 }
 
-/// How long a run goes, and on how many threads: what may change when it is resumed.
+/// How long a run goes, on how many threads and on which device: what may change when it is
+/// resumed.
 #[derive(Args, Debug)]
 struct BudgetArgs {
     /// Stop after this many iterations in total.
@@ -83,6 +87,8 @@ struct BudgetArgs {
     /// Worker threads.
     #[arg(long)]
     threads: Option<usize>,
+    #[arg(long, value_name = "DEVICE", help = DEVICE_HELP)]
+    device: Option<DeviceChoice>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -148,6 +154,8 @@ enum Sub {
 
 fn main() -> ExitCode {
     rzero_engine::network::tune_allocator();
+    // SAFETY: first thing in main, before any thread starts.
+    unsafe { rzero_engine::network::device::keep_burn_default_on_cpu() };
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
@@ -221,6 +229,7 @@ impl BudgetArgs {
             iterations: self.iterations,
             hours: self.hours,
             threads: self.threads,
+            device: self.device,
             ..Overrides::default()
         }
     }

@@ -24,6 +24,9 @@ pub enum TrainError {
     /// The network could not be built or trained.
     #[error("network: {0}")]
     Network(#[from] NetError),
+    /// The configured device cannot be opened.
+    #[error(transparent)]
+    Device(#[from] rzero_engine::network::DeviceError),
     /// The evaluation of the network failed.
     #[error("evaluation: {0}")]
     Evaluation(#[from] EvalError),

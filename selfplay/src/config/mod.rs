@@ -9,7 +9,7 @@ mod presets;
 mod sections;
 mod validate;
 
-use rzero_engine::network::NetSize;
+use rzero_engine::network::{DeviceChoice, NetSize};
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -111,12 +111,14 @@ impl Config {
     }
 
     /// A stable 64-bit hash of everything that shapes what the run learns, for checkpoint
-    /// metadata. The budget (`run.iterations`, `run.hours`) and `selfplay.threads` are left out,
-    /// so extending a run or moving it to another machine keeps its hash.
+    /// metadata. The budget (`run.iterations`, `run.hours`), `run.device` and
+    /// `selfplay.threads` are left out, so extending a run or moving it to another machine keeps
+    /// its hash.
     pub fn hash(&self) -> u64 {
         let mut canonical = self.clone();
         canonical.run.iterations = 0;
         canonical.run.hours = 0.0;
+        canonical.run.device = DeviceChoice::Cpu;
         canonical.selfplay.threads = 0;
         let json = serde_json::to_string(&canonical).expect("a Config always serializes to JSON");
         fnv1a64(json.as_bytes())

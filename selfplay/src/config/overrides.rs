@@ -1,5 +1,7 @@
 //! Command-line flags that win over the config file.
 
+use rzero_engine::network::DeviceChoice;
+
 use super::{Config, ConfigError, GameKind};
 
 /// The flags that override configuration keys; `None` leaves the key as it is.
@@ -17,6 +19,8 @@ pub struct Overrides {
     pub hours: Option<f64>,
     /// `--threads` → `selfplay.threads`.
     pub threads: Option<usize>,
+    /// `--device` → `run.device`.
+    pub device: Option<DeviceChoice>,
     /// `--seed` → `run.seed`.
     pub seed: Option<u64>,
 }
@@ -51,6 +55,9 @@ impl Overrides {
         }
         if let Some(threads) = self.threads {
             config.selfplay.threads = threads;
+        }
+        if let Some(device) = self.device {
+            config.run.device = device;
         }
         if let Some(seed) = self.seed {
             config.run.seed = seed;

@@ -11,7 +11,7 @@
 //! - AdamW at 1e-3: forgiving with tiny networks and little tuning.
 //! - Every sample is trained on about 4 times (across symmetries) on average.
 
-use rzero_engine::network::NetSize;
+use rzero_engine::network::{DeviceChoice, NetSize};
 use rzero_engine::search::defaults;
 
 use super::sections::*;
@@ -39,6 +39,7 @@ fn base(name: GameKind, size: usize) -> Config {
             iterations: 100,
             hours: 0.0,
             seed: 1,
+            device: DeviceChoice::Cpu,
         },
         search: SearchSection {
             kind: SearchKind::Puct,

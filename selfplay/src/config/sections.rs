@@ -3,6 +3,7 @@
 //! Every struct denies unknown fields so a misspelt key is an error, not a silent default.
 //! Floats are `f64` so the written TOML shows the values as typed (`0.3`, not `0.30000001`).
 
+use rzero_engine::network::DeviceChoice;
 use rzero_games::GameKind;
 use serde::{Deserialize, Serialize};
 
@@ -19,7 +20,7 @@ pub struct GameSection {
     pub komi: f64,
 }
 
-/// `[run]`: how long the run goes and its randomness.
+/// `[run]`: how long the run goes, its randomness, and where its network runs.
 #[derive(Clone, PartialEq, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunSection {
@@ -30,6 +31,16 @@ pub struct RunSection {
     pub hours: f64,
     /// Seed of every random stream of the run (self-play, sampling, evaluation).
     pub seed: u64,
+    /// Where the network trains and evaluates self-play's positions (the searches stay on the
+    /// CPU threads): `cpu`, `wgpu`, `vulkan`, `cuda[:N]` or `rocm[:N]`, a GPU only in a binary
+    /// built with its feature. Like `selfplay.threads` it may change on resume and is not part
+    /// of the run's hash; `cpu` is not written out.
+    #[serde(default, skip_serializing_if = "is_cpu")]
+    pub device: DeviceChoice,
+}
+
+fn is_cpu(device: &DeviceChoice) -> bool {
+    *device == DeviceChoice::Cpu
 }
 
 /// Which root search self-play uses.
