@@ -6,6 +6,9 @@ use std::process::ExitCode;
 use clap::Parser;
 use clap::error::ErrorKind;
 
+use rzero_engine::network::DeviceChoice;
+use rzero_engine::network::burn::tensor::Device;
+
 use crate::analysis::AnalysisError;
 use crate::formats::ratings::RatingsError;
 use crate::formats::records::RecordError;
@@ -36,6 +39,11 @@ one_line!(
     SpecError,
     UnpackError,
 );
+
+/// Opens the device of `--device`, failing with the line the binaries print.
+pub fn open_device(device: DeviceChoice) -> Result<Device, String> {
+    device.open().map_err(|e| e.to_string())
+}
 
 /// Parses the command line; help and version print and exit 0, errors print one line
 /// (`PROGRAM: what is wrong`) and exit 2.

@@ -8,6 +8,7 @@ use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::matches::run_match;
 use rzero_arena::models::{MODELS, ShippedModel, default_player, strongest, unpack};
 use rzero_arena::players::network::load_network;
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::read_meta;
 use support::{match_options, play, stderr, stdout};
 
@@ -22,7 +23,7 @@ impl GameTask for Check {
         let dir = unpack(model).unwrap();
         let meta = read_meta(&dir).unwrap();
         assert_eq!(meta.game, model.game, "{}", model.name);
-        let net = load_network(&dir, &start).unwrap_or_else(|e| panic!("{}: {e}", model.name));
+        let net = load_network(&dir, &start, &Device::flex()).unwrap_or_else(|e| panic!("{}: {e}", model.name));
         assert_eq!(
             net.config().num_actions,
             start.num_actions(),

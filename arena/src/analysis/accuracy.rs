@@ -8,6 +8,7 @@
 
 use std::path::Path;
 
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::oracle::{self, problem_set};
 use rzero_engine::report::progress;
 use rzero_games::connect4::Connect4;
@@ -105,18 +106,20 @@ impl Score {
     }
 }
 
-/// Plays `spec` on every position of `set`, each as a fresh game seeded by its index.
+/// Plays `spec` on every position of `set`, each as a fresh game seeded by its index, its
+/// network (if it has one) on `device`.
 pub fn score<G: ArenaGame>(
     spec: &PlayerSpec,
     set: &ProblemSet<G>,
     progress: bool,
+    device: &Device,
 ) -> Result<Score, AnalysisError> {
     let first = &set
         .problems
         .first()
         .ok_or(AnalysisError::EmptySet)?
         .position;
-    let mut player = build(spec, first)?;
+    let mut player = build(spec, first, device)?;
     let template = "{msg} [{bar:30}] {pos}/{len}, ETA {eta}";
     let bar = progress::bar(set.problems.len() as u64, progress, template);
     bar.set_message(format!("{spec} on {}", set.name));

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use clap::builder::RangedU64ValueParser;
 use rayon::prelude::*;
 use rzero_engine::atomic;
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::report::plot::line_chart;
 use rzero_engine::report::progress;
 use rzero_engine::run::RunDir;
@@ -70,16 +71,16 @@ pub struct CurveReport {
     pub plots: Result<Vec<PathBuf>, AnalysisError>,
 }
 
-/// Measures the curve and writes its CSV and charts.
-pub fn run_curve(options: &CurveOptions) -> Result<CurveReport, AnalysisError> {
+/// Measures the curve, the networks on `device`, and writes its CSV and charts.
+pub fn run_curve(options: &CurveOptions, device: &Device) -> Result<CurveReport, AnalysisError> {
     let run = RunDir::open(&options.run)?;
     let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let metrics = checkpoints::metrics_of(&run, &checkpoints)?;
     let points = match checkpoints[0].meta.game.as_str() {
-        "tictactoe" => measure(&checkpoints, &metrics, &[tictactoe_set()?], options)?,
+        "tictactoe" => measure(&checkpoints, &metrics, &[tictactoe_set()?], options, device)?,
         "connect4" => {
             let sets = connect4_sets(options.data.as_deref(), &options.sets, options.positions)?;
-            measure(&checkpoints, &metrics, &sets, options)?
+            measure(&checkpoints, &metrics, &sets, options, device)?
         }
         other => {
             return Err(AnalysisError::Unsolved {
@@ -103,6 +104,7 @@ fn measure<G: ArenaGame>(
     metrics: &[IterationMetrics],
     sets: &[ProblemSet<G>],
     options: &CurveOptions,
+    device: &Device,
 ) -> Result<Vec<CurvePoint>, AnalysisError> {
     let jobs: Vec<(usize, u32, usize)> = (0..checkpoints.len())
         .flat_map(|c| [0, options.sims].map(|sims| (c, sims)))
@@ -118,7 +120,7 @@ fn measure<G: ArenaGame>(
         .map(|&(c, sims, s)| {
             let text = format!("az:{}:sims={sims}", checkpoints[c].dir.display());
             let spec: PlayerSpec = text.parse()?;
-            let score = score(&spec, &sets[s], false)?;
+            let score = score(&spec, &sets[s], false, device)?;
             bar.inc(1);
             Ok(CurvePoint {
                 iteration: metrics[c].iteration,

@@ -10,6 +10,7 @@
 use std::path::PathBuf;
 
 use clap::builder::RangedU64ValueParser;
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::report::plot::plot_records;
 use rzero_engine::run::RunDir;
 use rzero_engine::run::checkpoints::{self, Checkpoint, every_nth};
@@ -62,8 +63,8 @@ pub struct LadderReport {
     pub matches: MatchReport,
 }
 
-/// Runs the ladder.
-pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, AnalysisError> {
+/// Runs the ladder, the networks on `device`.
+pub fn run_ladder(options: &LadderOptions, device: &Device) -> Result<LadderReport, AnalysisError> {
     let run = RunDir::open(&options.run)?;
     let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let first = &checkpoints[0].meta;
@@ -86,6 +87,7 @@ pub fn run_ladder(options: &LadderOptions) -> Result<LadderReport, AnalysisError
         out: results.clone(),
         seed: 0,
         progress: options.progress,
+        device: device.clone(),
     };
     let report = game.run(MatchTask(&match_options))?;
     let table = ratings_table(&report.records, None)?;

@@ -9,6 +9,8 @@
 //! arena curve RUN_DIR [--every N] [--sims N] [--sets SET,..] [--positions N]
 //! arena review RESULTS.jsonl... [--from-ply N] [--top N] [--by-opening]
 //! ```
+//!
+//! `--device DEVICE` (any command) puts the `az` players' networks on a GPU.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -19,7 +21,7 @@ use rzero_arena::analysis::accuracy::{ProblemSet, connect4_sets, score, tictacto
 use rzero_arena::analysis::curve::{CurveOptions, run_curve, table};
 use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
 use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
-use rzero_arena::cli::{fail, parse_or_exit};
+use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::formats::records::{GameRecord, read_merged};
 use rzero_arena::games::ArenaGame;
@@ -27,6 +29,9 @@ use rzero_arena::games::GameChoice;
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
 use rzero_arena::spec::parse_all;
+use rzero_engine::network::DeviceChoice;
+use rzero_engine::network::burn::tensor::Device;
+use rzero_engine::network::device::DEVICE_HELP;
 use rzero_games::GameKind;
 
 /// Default games per pairing, and the default cap of an SPRT match.
@@ -47,6 +52,8 @@ struct Cli {
     command: Option<Command>,
     #[command(flatten)]
     play: MatchArgs,
+    #[arg(long, global = true, value_name = "DEVICE", default_value_t, help = DEVICE_HELP)]
+    device: DeviceChoice,
 }
 
 #[derive(Args, Debug)]
@@ -162,7 +169,10 @@ enum AccuracyGame {
 
 fn main() -> ExitCode {
     rzero_engine::network::tune_allocator();
+    // SAFETY: first thing in main, before any thread starts.
+    unsafe { rzero_engine::network::device::keep_burn_default_on_cpu() };
     let cli: Cli = parse_or_exit("arena");
+    let device = cli.device;
     let result = match cli.command {
         Some(Command::Ratings { files, anchor }) => ratings(&files, anchor.as_deref()),
         Some(Command::Review {
@@ -171,10 +181,10 @@ fn main() -> ExitCode {
             top,
             by_opening,
         }) => review(&files, from_ply.map(|p| p as usize), top, by_opening),
-        Some(Command::Ladder(options)) => ladder(options),
-        Some(Command::Accuracy { game }) => accuracy(game),
-        Some(Command::Curve(options)) => curve(options),
-        None => play(cli.play),
+        Some(Command::Ladder(options)) => ladder(options, device),
+        Some(Command::Accuracy { game }) => accuracy(game, device),
+        Some(Command::Curve(options)) => curve(options, device),
+        None => play(cli.play, device),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -182,10 +192,11 @@ fn main() -> ExitCode {
     }
 }
 
-fn play(args: MatchArgs) -> Result<(), String> {
+fn play(args: MatchArgs, device: DeviceChoice) -> Result<(), String> {
     let kind = args.game.ok_or("--game is required")?;
     let game = GameChoice::new(kind, args.size, args.komi)?;
     let players = parse_all(&args.players)?;
+    let device = open_device(device)?;
     let sprt = match &args.sprt {
         Some(text) => Some(SprtOptions::parse(text, args.sprt_per_game)?),
         None => None,
@@ -206,6 +217,7 @@ fn play(args: MatchArgs) -> Result<(), String> {
         out: args.out.unwrap_or_default(),
         seed: args.seed,
         progress: true,
+        device,
     };
     let report = game.run(MatchTask(&options))?;
     println!(
@@ -225,30 +237,38 @@ fn play(args: MatchArgs) -> Result<(), String> {
     Ok(())
 }
 
-fn accuracy(game: AccuracyGame) -> Result<(), String> {
+fn accuracy(game: AccuracyGame, device: DeviceChoice) -> Result<(), String> {
+    let device = open_device(device)?;
     match game {
-        AccuracyGame::Tictactoe { players } => score_all(&players, &[tictactoe_set()?]),
+        AccuracyGame::Tictactoe { players } => score_all(&players, &[tictactoe_set()?], &device),
         AccuracyGame::Connect4 {
             players,
             sets,
             positions,
             data,
-        } => score_all(&players, &connect4_sets(data.as_deref(), &sets, positions)?),
+        } => {
+            let sets = connect4_sets(data.as_deref(), &sets, positions)?;
+            score_all(&players, &sets, &device)
+        }
     }
 }
 
 /// Prints one line per player and set.
-fn score_all<G: ArenaGame>(players: &[String], sets: &[ProblemSet<G>]) -> Result<(), String> {
+fn score_all<G: ArenaGame>(
+    players: &[String],
+    sets: &[ProblemSet<G>],
+    device: &Device,
+) -> Result<(), String> {
     for spec in &parse_all(players)? {
         for set in sets {
-            println!("{}", score(spec, set, true)?.line());
+            println!("{}", score(spec, set, true, device)?.line());
         }
     }
     Ok(())
 }
 
-fn curve(options: CurveOptions) -> Result<(), String> {
-    let report = run_curve(&options)?;
+fn curve(options: CurveOptions, device: DeviceChoice) -> Result<(), String> {
+    let report = run_curve(&options, &open_device(device)?)?;
     print!("{}", table(&report.points));
     println!("csv: {}", report.csv.display());
     print_charts(&report.plots);
@@ -284,8 +304,8 @@ fn review(
     Ok(())
 }
 
-fn ladder(options: LadderOptions) -> Result<(), String> {
-    let report = run_ladder(&options)?;
+fn ladder(options: LadderOptions, device: DeviceChoice) -> Result<(), String> {
+    let report = run_ladder(&options, &open_device(device)?)?;
     println!(
         "ladder: {} games played, {} already in {}",
         report.matches.played,

@@ -10,7 +10,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
-use rzero_arena::cli::{fail, parse_or_exit};
+use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::gtp::server::serve;
 use rzero_arena::models::{default_player, strongest};
@@ -19,6 +19,9 @@ use rzero_arena::players::network::resolve_checkpoint;
 use rzero_arena::session::{SessionOptions, run_session};
 use rzero_arena::spec::{AZ_SIMS, Kind, MCTS_SIMS, PlayerSpec};
 use rzero_engine::Player;
+use rzero_engine::network::DeviceChoice;
+use rzero_engine::network::burn::tensor::Device;
+use rzero_engine::network::device::DEVICE_HELP;
 use rzero_engine::network::checkpoint::read_meta;
 use rzero_games::GameKind;
 
@@ -53,6 +56,8 @@ struct Cli {
     /// Base seed of the engine's games.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    #[arg(long, value_name = "DEVICE", default_value_t, help = DEVICE_HELP)]
+    device: DeviceChoice,
 }
 
 /// The session or the GTP server, for the chosen game.
@@ -63,13 +68,14 @@ struct Play {
     gtp: bool,
     human: Player,
     seed: u64,
+    device: Device,
 }
 
 impl GameTask for Play {
     type Output = Result<(), String>;
 
     fn run<G: ArenaGame>(self, start: G) -> Result<(), String> {
-        let mut engine = build(&self.spec, &start)?;
+        let mut engine = build(&self.spec, &start, &self.device)?;
         let (stdin, stdout) = (io::stdin(), io::stdout());
         let done = if self.gtp {
             eprintln!("{}", self.opponent);
@@ -111,6 +117,7 @@ fn run(cli: Cli) -> Result<(), String> {
         gtp: cli.gtp,
         human,
         seed: cli.seed,
+        device: open_device(cli.device)?,
     })
 }
 
@@ -160,6 +167,8 @@ fn budget(sims: Option<u32>, time: Option<Duration>, default: u32) -> String {
 
 fn main() -> ExitCode {
     rzero_engine::network::tune_allocator();
+    // SAFETY: first thing in main, before any thread starts.
+    unsafe { rzero_engine::network::device::keep_burn_default_on_cpu() };
     match run(parse_or_exit("play")) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => fail("play", &message),

@@ -56,7 +56,7 @@ pub fn run_match<G: ArenaGame>(
     options.check()?;
     for (i, spec) in options.players.iter().enumerate() {
         if !options.players[..i].contains(spec) && !matches!(spec.kind, Kind::Human) {
-            build(spec, start)?;
+            build(spec, start, &options.device)?;
         }
     }
     let match_id = match_id(start, options);

@@ -2,6 +2,8 @@
 
 use std::path::PathBuf;
 
+use rzero_engine::network::burn::tensor::Device;
+
 use super::error::MatchError;
 use super::stopping::SprtOptions;
 use crate::spec::{Kind, PlayerSpec};
@@ -27,6 +29,8 @@ pub struct MatchOptions {
     pub seed: u64,
     /// Show a progress bar on stderr (when it is a terminal).
     pub progress: bool,
+    /// Where the `az` players' networks run.
+    pub device: Device,
 }
 
 impl MatchOptions {

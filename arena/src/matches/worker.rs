@@ -118,7 +118,8 @@ fn play_job<G: ArenaGame>(
     let keys = [(job.a, false), (job.b, job.a == job.b)];
     for key in keys {
         if let Entry::Vacant(slot) = seats.entry(key) {
-            slot.insert(build(&cx.options.players[key.0], cx.start)?);
+            let spec = &cx.options.players[key.0];
+            slot.insert(build(spec, cx.start, &cx.options.device)?);
         }
     }
     let mut a = seats.remove(&keys[0]).expect("built above");

@@ -16,6 +16,7 @@ use std::time::Duration;
 use rzero_engine::bot::{Bot, MctsBot, RandomBot};
 use rzero_engine::evaluators::RolloutEvaluator;
 use rzero_engine::network::InferenceNet;
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::search::{Algorithm, Budget, SearchConfig};
 use rzero_engine::td::{TdBot, ValueTable};
 use rzero_engine::{Action, Game};
@@ -110,10 +111,12 @@ fn load_table<G: Game>(path: &Path) -> Result<ValueTable, PlayerError> {
     Ok(table)
 }
 
-/// Builds the player `spec` names for games like `start`: loads checkpoints, starts engines.
+/// Builds the player `spec` names for games like `start`: loads checkpoints (their networks on
+/// `device`), starts engines.
 pub fn build<G: ArenaGame>(
     spec: &PlayerSpec,
     start: &G,
+    device: &Device,
 ) -> Result<Box<dyn Contestant<G>>, PlayerError> {
     let time = spec.time;
     let make: Factory<G> = match &spec.kind {
@@ -145,7 +148,7 @@ pub fn build<G: ArenaGame>(
             fpu,
             sym,
         } => {
-            let net: InferenceNet = load_network(path, start)?;
+            let net: InferenceNet = load_network(path, start, device)?;
             let (sims, search, batch, c, fpu, sym) = (*sims, *search, *batch, *c, *fpu, *sym);
             Box::new(move |start, seed, time| {
                 let settings = AzSettings {

@@ -26,9 +26,13 @@ pub fn resolve_checkpoint(path: &Path) -> Result<PathBuf, PlayerError> {
         .ok_or_else(|| PlayerError::NoCheckpoint(path.into()))
 }
 
-/// Loads the network of the checkpoint `path` names, checking that it plays `start`'s game
-/// and configuration.
-pub fn load_network<G: Game>(path: &Path, start: &G) -> Result<InferenceNet, PlayerError> {
+/// Loads the network of the checkpoint `path` names onto `device`, checking that it plays
+/// `start`'s game and configuration.
+pub fn load_network<G: Game>(
+    path: &Path,
+    start: &G,
+    device: &Device,
+) -> Result<InferenceNet, PlayerError> {
     let dir = resolve_checkpoint(path)?;
     let meta = checkpoint::read_meta(&dir)?;
     if meta.game != G::NAME {
@@ -38,9 +42,8 @@ pub fn load_network<G: Game>(path: &Path, start: &G) -> Result<InferenceNet, Pla
             wanted: G::NAME,
         });
     }
-    let device = Device::flex();
-    let (net, _) = checkpoint::load(&dir, start, &meta.net, &device)?;
-    Ok(InferenceNet::from_net(&net, &device))
+    let (net, _) = checkpoint::load(&dir, start, &meta.net, device)?;
+    Ok(InferenceNet::from_net(&net, device))
 }
 
 /// How an `az` player searches.

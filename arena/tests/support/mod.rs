@@ -9,6 +9,7 @@ use rzero_arena::matches::MatchOptions;
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::spec::parse_all;
 use rzero_engine::Game;
+use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::{NetConfig, TrainConfig, Trainer};
 
 /// GNU Go, where CI installs it.
@@ -78,6 +79,7 @@ pub fn match_options(specs: &[&str], games: u64, out: &Path) -> MatchOptions {
         out: out.to_path_buf(),
         seed: 0,
         progress: false,
+        device: Device::flex(),
     }
 }
 
