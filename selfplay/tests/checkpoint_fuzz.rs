@@ -95,7 +95,7 @@ fn load_all(meta: &[u8], weights: &[u8], optimizer: &[u8]) -> Result<(), TestCas
         std::fs::write(dir.join(name), bytes).unwrap();
     }
     let before = snapshot(root.path());
-    let resumed = checkpoint::resume(&dir, &game, &config, TrainConfig::default());
+    let resumed = checkpoint::resume(&dir, &game, &config, TrainConfig::default(), &Device::flex());
     let errors = [
         checkpoint::read_meta(&dir).err(),
         checkpoint::load(&dir, &game, &config, &Device::flex()).err(),
@@ -144,7 +144,13 @@ fn resume_error(meta: &[u8], weights: &[u8], optimizer: &[u8]) -> String {
         std::fs::write(root.path().join(name), bytes).unwrap();
     }
     let game = TicTacToe::default();
-    match checkpoint::resume(root.path(), &game, &config(), TrainConfig::default()) {
+    match checkpoint::resume(
+        root.path(),
+        &game,
+        &config(),
+        TrainConfig::default(),
+        &Device::flex(),
+    ) {
         Ok(_) => panic!("resuming should fail"),
         Err(e) => e.to_string(),
     }

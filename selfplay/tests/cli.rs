@@ -1,9 +1,12 @@
-//! The `selfplay` binary: every failure is one `selfplay: ...` line and a non-zero exit.
+//! The `selfplay` binary: every failure is one `selfplay: ...` line and a non-zero exit, bad
+//! `--device` values included.
 
 mod common;
 
 use std::path::Path;
 use std::process::Command;
+
+use rzero_engine::network::DeviceChoice;
 
 /// Runs `selfplay args`; returns the exit code and stderr.
 fn selfplay(args: &[&str]) -> (i32, String) {
@@ -148,4 +151,41 @@ fn td0_flags_are_checked() {
     fails_with(&with(&["--eval-every", "0"]), "--eval-every");
     fails_with(&["td0"], "--out");
     fails_with(&["sarsa", "--out", "x"], "sarsa");
+}
+
+/// The first GPU backend this build left out, if any.
+fn missing_backend() -> Option<DeviceChoice> {
+    [DeviceChoice::Wgpu, DeviceChoice::Cuda(1), DeviceChoice::Rocm(0)]
+        .into_iter()
+        .find(|d| !d.is_built())
+}
+
+#[test]
+fn bad_devices_fail_in_one_line_before_anything_is_written() {
+    let dir = common::tempdir();
+    let run = dir.path().join("run");
+    let start = |device| ["--game", "tictactoe", "--out", path(&run), "--device", device];
+    let unknown = "unknown device 'tpu': expected cpu, wgpu, vulkan, cuda[:N] or rocm[:N]";
+    assert_eq!(fails_with(&start("tpu"), unknown), 2);
+    let file = common::write_file(dir.path(), "gpu.toml", "[run]\ndevice = \"tpu\"\n");
+    let args = ["--game", "go", "--out", path(&run), "--config", path(&file)];
+    fails_with(&args, unknown);
+    assert!(selfplay(&args).1.contains("gpu.toml"));
+    assert!(!run.exists());
+    if let Some(device) = missing_backend() {
+        let feature = device.feature().unwrap();
+        let why =
+            format!("device {device} is not in this build: rebuild with `--features {feature}`");
+        let name = device.to_string();
+        assert_eq!(fails_with(&start(&name), &why), 1);
+        assert!(!run.exists(), "no run directory for a device that cannot open");
+        // Resuming on it leaves the run's config as it was.
+        let file = common::write_file(dir.path(), "tiny.toml", common::TINY_TICTACTOE);
+        let tiny = ["--game", "tictactoe", "--out", path(&run), "--config", path(&file)];
+        let (code, stderr) = selfplay(&[&tiny[..], &["--iterations", "1"]].concat());
+        assert_eq!(code, 0, "{stderr}");
+        let before = std::fs::read(run.join("config.toml")).unwrap();
+        fails_with(&["resume", path(&run), "--device", &name], &why);
+        assert_eq!(std::fs::read(run.join("config.toml")).unwrap(), before);
+    }
 }

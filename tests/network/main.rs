@@ -1,10 +1,13 @@
 //! Tests of the Burn network: shapes and masking, batching and caching, batch-norm folding,
-//! checkpoints, the fast path on every shipped model, and learning tic-tac-toe from exact labels.
+//! checkpoints, the fast path on every shipped model, and learning tic-tac-toe from exact labels;
+//! with the `wgpu` feature, the same network on a GPU against the CPU.
 //!
-//! Run with `cargo test --release -p rzero --test network`.
+//! Run with `cargo test --release -p rzero --test network` (`--features wgpu` for the GPU).
 
 mod checkpoint;
 mod common;
+#[cfg(feature = "wgpu")]
+mod device;
 mod learning;
 mod shapes;
 mod shipped;

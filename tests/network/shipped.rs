@@ -1,4 +1,5 @@
-//! The inference net equals the plain eval-mode network on every shipped model.
+//! The inference net equals the plain eval-mode network on every shipped model (on the CPU
+//! here; on a GPU in [`crate::device`]).
 
 use std::path::{Path, PathBuf};
 
@@ -26,25 +27,20 @@ fn model_dirs(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-/// Loads the model at `dir` for `G` (configured as its metadata says) and compares the fast
-/// path, on one and two threads, with the unfolded network on 300 positions.
-fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta) {
+/// Loads the model at `dir` for `G` (configured as its metadata says) on the CPU and on
+/// `device`, and compares the inference net on `device`, on one and two threads, with the
+/// unfolded network on the CPU on 300 positions.
+fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta, device: &Device) {
     let game = G::new(serde_json::from_value(meta.game_config.clone()).unwrap());
-    let device = Device::flex();
-    let (net, _) = checkpoint::load(dir, &game, &meta.net, &device).unwrap();
+    let (net, _) = checkpoint::load(dir, &game, &meta.net, &Device::flex()).unwrap();
     let positions = random_positions(&game, 300, 5);
     let n = positions.len();
     let inputs = encode_all(&positions, game.shape().len());
     let (want_p, want_v) = net.predict(&inputs, n);
-    let fast = InferenceNet::from_net(&net, &device);
+    let (net, _) = checkpoint::load(dir, &game, &meta.net, device).unwrap();
+    let fast = InferenceNet::from_net(&net, device);
     for threads in [1, 2] {
         let (p, v) = fast.predict_threads(&inputs, n, threads);
-        let worst = |a: &[f32], b: &[f32]| {
-            a.iter()
-                .zip(b)
-                .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
-                .fold(0.0f32, f32::max)
-        };
         let (dp, dv) = (worst(&p, &want_p), worst(&v, &want_v));
         assert!(
             dp < 1e-4 && dv < 1e-4,
@@ -54,8 +50,17 @@ fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta) {
     }
 }
 
-#[test]
-fn fast_inference_matches_the_plain_net_on_every_shipped_model() {
+/// The largest difference between `got` and `want`, relative to `1 + |want|`.
+pub fn worst(got: &[f32], want: &[f32]) -> f32 {
+    assert_eq!(got.len(), want.len());
+    got.iter()
+        .zip(want)
+        .map(|(x, y)| (x - y).abs() / (1.0 + y.abs()))
+        .fold(0.0f32, f32::max)
+}
+
+/// [`check`] on every model under `arena/models`.
+pub fn check_shipped_models(device: &Device) {
     let mut dirs = Vec::new();
     model_dirs(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("arena/models"),
@@ -65,10 +70,15 @@ fn fast_inference_matches_the_plain_net_on_every_shipped_model() {
     for dir in &dirs {
         let meta = checkpoint::read_meta(dir).unwrap();
         match meta.game.as_str() {
-            "tictactoe" => check::<TicTacToe>(dir, &meta),
-            "connect4" => check::<Connect4>(dir, &meta),
-            "go" => check::<Go>(dir, &meta),
+            "tictactoe" => check::<TicTacToe>(dir, &meta, device),
+            "connect4" => check::<Connect4>(dir, &meta, device),
+            "go" => check::<Go>(dir, &meta, device),
             other => panic!("no test for a {other} model"),
         }
     }
+}
+
+#[test]
+fn fast_inference_matches_the_plain_net_on_every_shipped_model() {
+    check_shipped_models(&Device::flex());
 }
