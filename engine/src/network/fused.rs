@@ -319,8 +319,13 @@ impl TensorNet {
                 &tail
             };
             let (l, v) = self.forward(input_rows(chunk, m, s, device), taps);
-            logits.extend_from_slice(&host_vec(l));
-            values.extend_from_slice(&host_vec(v));
+            // One read back per chunk (each waits for the device): `[m, A + 1]` rows.
+            let rows = host_vec(Tensor::cat(vec![l, v], 1));
+            for row in rows.chunks_exact(self.config.num_actions + 1) {
+                let (l, v) = row.split_at(self.config.num_actions);
+                logits.extend_from_slice(l);
+                values.extend_from_slice(v);
+            }
         }
         (logits, values)
     }

@@ -15,7 +15,7 @@ use serde::{Deserialize, Serialize};
 use super::config::NetConfig;
 use super::error::NetError;
 use super::fused::InferenceNet;
-use super::layers::{Taps, input_rows};
+use super::layers::{Taps, host_vec, input_rows};
 use super::model::Net;
 
 /// The optimizer and its own hyper-parameters.
@@ -295,10 +295,12 @@ impl Trainer {
         let policy = (target_p * logp).sum_dim(1).mean().neg();
         let value = (out.value.reshape([n]) - target_v).square().mean();
         let total = value.clone().mul_scalar(self.config.value_weight) + policy.clone();
+        // One read back (each waits for the device).
+        let numbers = host_vec(Tensor::cat(vec![total.clone(), value, policy], 0).detach());
         let losses = Losses {
-            total: total.clone().into_scalar::<f32>(),
-            value: value.into_scalar::<f32>(),
-            policy: policy.into_scalar::<f32>(),
+            total: numbers[0],
+            value: numbers[1],
+            policy: numbers[2],
         };
         (total, losses)
     }
