@@ -13,7 +13,11 @@ use rzero_engine::network::DeviceChoice;
 use support::{arena, play, stderr};
 
 /// The shipped tic-tac-toe model at 400 simulations a move.
-const MODEL: &str = concat!("az:", env!("CARGO_MANIFEST_DIR"), "/models/tictactoe:sims=400");
+const MODEL: &str = concat!(
+    "az:",
+    env!("CARGO_MANIFEST_DIR"),
+    "/models/tictactoe:sims=400"
+);
 
 /// Asserts that `out` failed with `code` and the single line `PROGRAM: message`.
 fn fails(out: &Output, code: i32, program: &str, message: &str) {
@@ -25,7 +29,15 @@ fn fails(out: &Output, code: i32, program: &str, message: &str) {
 /// A tic-tac-toe match of the shipped model against the solver on `device`, written to `out`.
 fn model_against_solver(device: &str, out: &std::path::Path) -> Output {
     let out = out.to_str().unwrap();
-    let args = ["--game", "tictactoe", "--players", MODEL, "solver", "--games", "4"];
+    let args = [
+        "--game",
+        "tictactoe",
+        "--players",
+        MODEL,
+        "solver",
+        "--games",
+        "4",
+    ];
     arena(&[&args[..], &["--out", out, "--device", device]].concat())
 }
 
@@ -37,9 +49,13 @@ fn unknown_devices_and_missing_backends_fail_in_one_line() {
                    cpu, wgpu, vulkan, cuda[:N] or rocm[:N]";
     fails(&model_against_solver("tpu", &out), 2, "arena", unknown);
     fails(&play(&["--device", "tpu"], ""), 2, "play", unknown);
-    let missing = [DeviceChoice::Wgpu, DeviceChoice::Cuda(2), DeviceChoice::Rocm(0)]
-        .into_iter()
-        .find(|d| !d.is_built());
+    let missing = [
+        DeviceChoice::Wgpu,
+        DeviceChoice::Cuda(2),
+        DeviceChoice::Rocm(0),
+    ]
+    .into_iter()
+    .find(|d| !d.is_built());
     if let Some(device) = missing {
         let feature = device.feature().unwrap();
         let why =
@@ -66,7 +82,17 @@ fn the_shipped_model_plays_perfectly_on_the_gpu() {
         assert_eq!(record.outcome, Outcome::Draw, "{record:?}");
     }
     // `play` on the GPU: the model's first move, through a pipe.
-    let played = play(&["--game", "tictactoe", "--device", "wgpu", "--color", "second"], "quit\n");
+    let played = play(
+        &[
+            "--game",
+            "tictactoe",
+            "--device",
+            "wgpu",
+            "--color",
+            "second",
+        ],
+        "quit\n",
+    );
     let text = support::stdout(&played);
     assert!(played.status.success(), "{}", stderr(&played));
     assert!(text.contains("rzero (X) plays "), "{text}");

@@ -23,7 +23,8 @@ impl GameTask for Check {
         let dir = unpack(model).unwrap();
         let meta = read_meta(&dir).unwrap();
         assert_eq!(meta.game, model.game, "{}", model.name);
-        let net = load_network(&dir, &start, &Device::flex()).unwrap_or_else(|e| panic!("{}: {e}", model.name));
+        let net = load_network(&dir, &start, &Device::flex())
+            .unwrap_or_else(|e| panic!("{}: {e}", model.name));
         assert_eq!(
             net.config().num_actions,
             start.num_actions(),

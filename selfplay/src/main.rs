@@ -23,8 +23,8 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
-use rzero_engine::network::device::DEVICE_HELP;
 use rzero_engine::network::DeviceChoice;
+use rzero_engine::network::device::DEVICE_HELP;
 use rzero_engine::td::TdConfig;
 use rzero_selfplay::app::{self, Command};
 use rzero_selfplay::scaleout::{ActorOptions, LearnerOptions};

@@ -95,7 +95,13 @@ fn load_all(meta: &[u8], weights: &[u8], optimizer: &[u8]) -> Result<(), TestCas
         std::fs::write(dir.join(name), bytes).unwrap();
     }
     let before = snapshot(root.path());
-    let resumed = checkpoint::resume(&dir, &game, &config, TrainConfig::default(), &Device::flex());
+    let resumed = checkpoint::resume(
+        &dir,
+        &game,
+        &config,
+        TrainConfig::default(),
+        &Device::flex(),
+    );
     let errors = [
         checkpoint::read_meta(&dir).err(),
         checkpoint::load(&dir, &game, &config, &Device::flex()).err(),

@@ -155,16 +155,29 @@ fn td0_flags_are_checked() {
 
 /// The first GPU backend this build left out, if any.
 fn missing_backend() -> Option<DeviceChoice> {
-    [DeviceChoice::Wgpu, DeviceChoice::Cuda(1), DeviceChoice::Rocm(0)]
-        .into_iter()
-        .find(|d| !d.is_built())
+    [
+        DeviceChoice::Wgpu,
+        DeviceChoice::Cuda(1),
+        DeviceChoice::Rocm(0),
+    ]
+    .into_iter()
+    .find(|d| !d.is_built())
 }
 
 #[test]
 fn bad_devices_fail_in_one_line_before_anything_is_written() {
     let dir = common::tempdir();
     let run = dir.path().join("run");
-    let start = |device| ["--game", "tictactoe", "--out", path(&run), "--device", device];
+    let start = |device| {
+        [
+            "--game",
+            "tictactoe",
+            "--out",
+            path(&run),
+            "--device",
+            device,
+        ]
+    };
     let unknown = "unknown device 'tpu': expected cpu, wgpu, vulkan, cuda[:N] or rocm[:N]";
     assert_eq!(fails_with(&start("tpu"), unknown), 2);
     let file = common::write_file(dir.path(), "gpu.toml", "[run]\ndevice = \"tpu\"\n");
@@ -178,10 +191,20 @@ fn bad_devices_fail_in_one_line_before_anything_is_written() {
             format!("device {device} is not in this build: rebuild with `--features {feature}`");
         let name = device.to_string();
         assert_eq!(fails_with(&start(&name), &why), 1);
-        assert!(!run.exists(), "no run directory for a device that cannot open");
+        assert!(
+            !run.exists(),
+            "no run directory for a device that cannot open"
+        );
         // Resuming on it leaves the run's config as it was.
         let file = common::write_file(dir.path(), "tiny.toml", common::TINY_TICTACTOE);
-        let tiny = ["--game", "tictactoe", "--out", path(&run), "--config", path(&file)];
+        let tiny = [
+            "--game",
+            "tictactoe",
+            "--out",
+            path(&run),
+            "--config",
+            path(&file),
+        ];
         let (code, stderr) = selfplay(&[&tiny[..], &["--iterations", "1"]].concat());
         assert_eq!(code, 0, "{stderr}");
         let before = std::fs::read(run.join("config.toml")).unwrap();

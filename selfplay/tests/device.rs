@@ -51,5 +51,8 @@ fn a_tictactoe_run_on_the_gpu_reaches_the_presets_result() {
     let net = InferenceNet::from_net(&net, &Device::flex());
     let on_cpu = optimal_share(&game, &net, &mut SmallRng::seed_from_u64(1)).unwrap();
     let (cpu, gpu) = (on_cpu.unwrap(), measured.unwrap());
-    assert!((cpu - gpu).abs() < 0.002, "{cpu} on the CPU, {gpu} on the GPU");
+    assert!(
+        (cpu - gpu).abs() < 0.002,
+        "{cpu} on the CPU, {gpu} on the GPU"
+    );
 }

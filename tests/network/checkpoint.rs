@@ -86,7 +86,8 @@ fn resume_continues_exactly() {
             a.step(&batch).unwrap();
         }
         a.save_checkpoint(&dir, &game, 1, String::new()).unwrap();
-        let (mut b, meta) = checkpoint::resume(&dir, &game, &config, train, &Device::flex()).unwrap();
+        let (mut b, meta) =
+            checkpoint::resume(&dir, &game, &config, train, &Device::flex()).unwrap();
         assert_eq!((meta.step, b.steps()), (2, 2));
         for _ in 0..3 {
             assert_eq!(

@@ -9,7 +9,7 @@ use rzero_engine::network::burn::module::Module;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::{self, META_FILE, WEIGHTS_FILE};
 use rzero_engine::network::{
-    Batch, DeviceChoice, InferenceNet, Losses, NetConfig, TrainConfig, Trainer,
+    Batch, DeviceChoice, InferenceNet, Losses, NetConfig, OptimizerKind, TrainConfig, Trainer,
 };
 use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
@@ -76,16 +76,28 @@ fn the_shipped_models_play_on_the_gpu_as_on_the_cpu() {
 fn nets_of_every_game_run_on_the_gpu_as_on_the_cpu() {
     forward_matches(TicTacToe::default(), 300);
     forward_matches(Connect4::default(), 300);
-    // 1,700 positions of 81 cells are more rows than one product on a device takes: the batch
-    // goes through in two chunks.
-    forward_matches(Go::default(), 1700);
+    // 600 9x9 positions are more than one product on a device takes (479 at 48 channels): the
+    // batch goes through in two chunks.
+    forward_matches(Go::default(), 600);
 }
 
-/// Five steps from the same seed on both devices: the same losses, then the same outputs.
+/// Five steps from the same seed on both devices: the same losses, then the same outputs. With
+/// SGD at a small learning rate, since training amplifies the devices' rounding: AdamW's first
+/// steps move every weight by about the learning rate in the sign of its gradient, so a gradient
+/// that is zero but for rounding moves either way (Go's value loss 2.7% apart at the fifth
+/// step); SGD at 0.02 left Go's outputs 4% apart after five steps, at 0.002 1.4e-4.
 fn training_matches<G: Game>(game: G) {
     let (config, batch, inputs) = setup(&game, 100);
-    let mut cpu = Trainer::new(config, TrainConfig::default(), 3).unwrap();
-    let mut gpu = Trainer::on_device(config, TrainConfig::default(), 3, gpu()).unwrap();
+    let tc = TrainConfig {
+        optimizer: OptimizerKind::Sgd {
+            momentum: 0.9,
+            nesterov: false,
+        },
+        learning_rate: 0.002,
+        ..TrainConfig::default()
+    };
+    let mut cpu = Trainer::new(config, tc, 3).unwrap();
+    let mut gpu = Trainer::on_device(config, tc, 3, gpu()).unwrap();
     let (want, got) = (train(&mut cpu, &batch, 5), train(&mut gpu, &batch, 5));
     for (step, (w, g)) in want.iter().zip(&got).enumerate() {
         let off = worst(&[g.total, g.value, g.policy], &[w.total, w.value, w.policy]);
@@ -131,15 +143,21 @@ fn checkpoints_move_between_the_devices_bit_for_bit() {
     let on_cpu = Trainer::new(config, tc, 5).unwrap();
     let mut on_gpu = Trainer::on_device(config, tc, 5, gpu()).unwrap();
     // The same seed on either device: the same files, metadata included (no device in them).
-    on_cpu.save_checkpoint(&path("cpu"), &game, 0, "h".into()).unwrap();
-    on_gpu.save_checkpoint(&path("gpu"), &game, 0, "h".into()).unwrap();
+    on_cpu
+        .save_checkpoint(&path("cpu"), &game, 0, "h".into())
+        .unwrap();
+    on_gpu
+        .save_checkpoint(&path("gpu"), &game, 0, "h".into())
+        .unwrap();
     for file in [WEIGHTS_FILE, META_FILE] {
         let read = |dir: &str| std::fs::read(path(dir).join(file)).unwrap();
         assert_eq!(read("cpu"), read("gpu"), "{file}");
     }
     // Trained on the GPU, read on the CPU and written again: the same weights, the same outputs.
     train(&mut on_gpu, &batch, 3);
-    on_gpu.save_checkpoint(&path("trained"), &game, 1, "h".into()).unwrap();
+    on_gpu
+        .save_checkpoint(&path("trained"), &game, 1, "h".into())
+        .unwrap();
     through(&Device::flex(), &path("trained"), &path("via-cpu"));
     through(&gpu(), &path("via-cpu"), &path("via-gpu"));
     assert_eq!(weights(&path("trained")), weights(&path("via-cpu")));

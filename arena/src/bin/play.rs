@@ -21,8 +21,8 @@ use rzero_arena::spec::{AZ_SIMS, Kind, MCTS_SIMS, PlayerSpec};
 use rzero_engine::Player;
 use rzero_engine::network::DeviceChoice;
 use rzero_engine::network::burn::tensor::Device;
-use rzero_engine::network::device::DEVICE_HELP;
 use rzero_engine::network::checkpoint::read_meta;
+use rzero_engine::network::device::DEVICE_HELP;
 use rzero_games::GameKind;
 
 #[derive(Clone, Copy, Debug, ValueEnum)]

@@ -92,7 +92,11 @@ pub fn save(
     meta: &CheckpointMeta,
     optimizer: Option<&ModuleOptimizer>,
 ) -> Result<(), NetError> {
-    let mut store = SafetensorsStore::from_bytes(None);
+    // Burn's default header metadata is three keys from a hash map, written in another order
+    // each time: with one key a checkpoint's bytes depend on its tensors alone.
+    let mut store = SafetensorsStore::from_bytes(None)
+        .clear_metadata()
+        .metadata("format", "safetensors");
     // `valid` merges pending batch-norm statistics, which a plain visit of a training net misses.
     net.valid()
         .save_into(&mut store)

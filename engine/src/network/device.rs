@@ -290,7 +290,9 @@ mod tests {
 
     #[test]
     fn bad_names_are_refused_with_the_list() {
-        for bad in ["", "gpu", "CPU", "cpu:0", "cuda:", "cuda:-1", "cuda:x", "wgpu:1"] {
+        for bad in [
+            "", "gpu", "CPU", "cpu:0", "cuda:", "cuda:-1", "cuda:x", "wgpu:1",
+        ] {
             let err = bad.parse::<DeviceChoice>().unwrap_err();
             assert_eq!(err, DeviceError::Unknown(bad.into()));
             assert_eq!(
@@ -320,7 +322,9 @@ mod tests {
             let feature = device.feature().expect("a GPU backend");
             assert_eq!(
                 device.open().unwrap_err().to_string(),
-                format!("device {device} is not in this build: rebuild with `--features {feature}`")
+                format!(
+                    "device {device} is not in this build: rebuild with `--features {feature}`"
+                )
             );
         }
     }

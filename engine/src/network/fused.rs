@@ -276,11 +276,7 @@ impl TensorNet {
             value_conv: conv(&f.value_conv),
             value_fc: Dense::new(&f.value_fc, device),
             value_out: Dense::new(&f.value_out, device),
-            chunk_taps: Taps::new(
-                Taps::chunk_positions(f.config.input, device),
-                f.config.input,
-                device,
-            ),
+            chunk_taps: Taps::new(Taps::chunk_positions(&f.config, device), &f.config, device),
         }
     }
 
@@ -315,7 +311,7 @@ impl TensorNet {
             let taps = if m == per {
                 &self.chunk_taps
             } else {
-                tail = Taps::new(m, s, device);
+                tail = Taps::new(m, &self.config, device);
                 &tail
             };
             let (l, v) = self.forward(input_rows(chunk, m, s, device), taps);

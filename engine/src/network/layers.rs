@@ -7,10 +7,11 @@
 //! tower about 1.5x faster than its per-image convolution kernel, because each layer is one large
 //! matrix product; it is made of ordinary tensor ops, so any device runs it and autodiff trains
 //! it. Batch norm over rows normalises per channel, exactly as over NCHW images. On the CPU the
-//! rows go through in cache-sized chunks; on a GPU in chunks as large as a batch.
+//! rows go through in cache-sized chunks; on a GPU in chunks as large as a device buffer allows.
 
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
+use super::config::NetConfig;
 use super::device::is_cpu;
 use crate::game::Shape;
 
@@ -18,10 +19,10 @@ use crate::game::Shape;
 /// enough that the gathered `[rows, 9 * C]` block stays in a core's cache.
 pub const CHUNK_ROWS: usize = 2048;
 
-/// Gathered rows per matrix product on other devices, which want few, large dispatches: a
-/// whole self-play or training batch in one product per layer, up to a gather of 1.2 GB at 256
-/// channels (300 MB at 64).
-pub const DEVICE_CHUNK_ROWS: usize = 1 << 17;
+/// The largest gathered block on other devices, which want few, large dispatches but cap each
+/// buffer: wgpu's default binding limit is 128 MiB (lavapipe refuses a 226 MB gather), so half
+/// of that. A 9x9 Go net of 48 channels takes 479 positions per product, one of 256 channels 89.
+pub const DEVICE_GATHER_BYTES: usize = 64 << 20;
 
 /// The neighbour gather of a batch of `n` positions, split into chunks of whole positions.
 #[derive(Clone, Debug)]
@@ -34,10 +35,11 @@ pub struct Taps {
 }
 
 impl Taps {
-    /// The gather for `n` positions of `shape` on `device`.
-    pub fn new(n: usize, shape: Shape, device: &Device) -> Taps {
+    /// The gather for `n` positions of `config`'s network on `device`.
+    pub fn new(n: usize, config: &NetConfig, device: &Device) -> Taps {
+        let shape = config.input;
         let cells = shape.cells();
-        let per_chunk = Taps::chunk_positions(shape, device).min(n.max(1));
+        let per_chunk = Taps::chunk_positions(config, device).min(n.max(1));
         let rest = n % per_chunk;
         Taps {
             n,
@@ -48,15 +50,17 @@ impl Taps {
         }
     }
 
-    /// Whole positions per chunk for `shape` on `device`: [`CHUNK_ROWS`] cells' worth on the
-    /// CPU, [`DEVICE_CHUNK_ROWS`] elsewhere, at least one.
-    pub fn chunk_positions(shape: Shape, device: &Device) -> usize {
+    /// Whole positions per chunk for `config`'s network on `device`, at least one:
+    /// [`CHUNK_ROWS`] cells' worth on the CPU, elsewhere as many as keep the widest layer's
+    /// gather within [`DEVICE_GATHER_BYTES`].
+    pub fn chunk_positions(config: &NetConfig, device: &Device) -> usize {
         let rows = if is_cpu(device) {
             CHUNK_ROWS
         } else {
-            DEVICE_CHUNK_ROWS
+            let width = config.size.channels.max(config.input.planes);
+            DEVICE_GATHER_BYTES / (9 * width * size_of::<f32>())
         };
-        (rows / shape.cells()).max(1)
+        (rows / config.input.cells()).max(1)
     }
 
     /// Positions in the batch.

@@ -174,7 +174,7 @@ impl Net {
     pub fn predict(&self, inputs: &[f32], n: usize) -> (Vec<f32>, Vec<f32>) {
         let net = self.valid();
         let device = net.devices().first().cloned().unwrap_or_else(Device::flex);
-        let taps = Taps::new(n, self.config.input, &device);
+        let taps = Taps::new(n, &self.config, &device);
         let x = input_rows(inputs, n, self.config.input, &device);
         let out = net.forward(x, &taps);
         (host_vec(out.logits), host_vec(out.value))

@@ -281,7 +281,7 @@ impl Trainer {
         );
         let d = &self.device;
         if self.taps.as_ref().is_none_or(|t| t.len() != n) {
-            self.taps = Some(Taps::new(n, s, d));
+            self.taps = Some(Taps::new(n, &self.net.config, d));
         }
         let taps = self.taps.as_ref().expect("just built");
         let x = input_rows(&batch.inputs, n, s, d);
