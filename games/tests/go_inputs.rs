@@ -54,7 +54,7 @@ fn a_komi_aware_checkpoint_serves_every_komi_and_a_plain_one_only_its_own() {
     for (inputs, other_komi_ok) in [(KOMI, true), (GoInputs::default(), false)] {
         let trained = go(7, 9.0, inputs);
         let net = NetConfig::for_game(&trained, NetSize::new(1, 8));
-        let meta = CheckpointMeta::new(&trained, net.clone(), 0, 0, String::new());
+        let meta = CheckpointMeta::new(&trained, net, 0, 0, String::new());
         assert!(check_meta(&meta, &trained, &net).is_ok());
         let other = check_meta(&meta, &go(7, 7.5, inputs), &net);
         assert_eq!(other.is_ok(), other_komi_ok, "{inputs:?}: {other:?}");
