@@ -265,3 +265,27 @@ fn section_helpers_follow_their_definitions() {
     t.checkpoint_every = 5;
     assert!(t.is_checkpoint(4) && !t.is_checkpoint(5));
 }
+
+#[test]
+fn go_inputs_are_read_checked_and_hashed() {
+    let dir = common::tempdir();
+    let text = "[game]\nname = \"go\"\nsize = 7\n\n[game.inputs]\nkomi = true\nliberties = true\nkomi_spread = 2.0\n";
+    let path = common::write_file(dir.path(), "run.toml", text);
+    let config = resolve(Some(&path), &Overrides::default()).unwrap();
+    let inputs = config.game.inputs;
+    assert!(inputs.komi && inputs.liberties && inputs.komi_spread == 2.0);
+    let plain = Config::preset(GameKind::Go, Some(7)).unwrap();
+    assert!(plain.game.inputs.is_plain());
+    assert_ne!(config.hash(), plain.hash(), "the inputs change what a run learns");
+    // Written back, the section survives; a plain config writes none.
+    let back = Config::from_toml(&config.to_toml(), Path::new("x.toml")).unwrap();
+    assert_eq!(back, config);
+    assert!(!plain.to_toml().contains("inputs"));
+    // A spread the network cannot see, a negative one and inputs for another game are refused.
+    let spread = "[game]\nname = \"go\"\n[game.inputs]\nkomi_spread = 1.0\n";
+    assert!(error_of(spread, &Overrides::default()).contains("needs inputs.komi"));
+    let negative = "[game]\nname = \"go\"\n[game.inputs]\nkomi = true\nkomi_spread = -1.0\n";
+    assert!(error_of(negative, &Overrides::default()).contains("game.inputs"));
+    let other = "[game]\nname = \"connect4\"\n[game.inputs]\nliberties = true\n";
+    assert!(error_of(other, &Overrides::default()).contains("inputs apply to go only"));
+}
