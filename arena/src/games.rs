@@ -98,6 +98,12 @@ pub trait ArenaGame: Game {
         None
     }
 
+    /// Whether the players ended the game by passing (Go: twice in a row), so that play may
+    /// resume before the passes for an engine to clean up (see `matches::worker`).
+    fn passed_out(&self) -> bool {
+        false
+    }
+
     /// Whether the side to move should play `action` only when every other move loses (Go:
     /// filling its own true eye); search players avoid such moves.
     fn avoided(&self, action: rzero_engine::Action) -> bool {
@@ -201,6 +207,10 @@ impl ArenaGame for Go {
 
     fn avoided(&self, action: rzero_engine::Action) -> bool {
         self.fills_own_eye(action)
+    }
+
+    fn passed_out(&self) -> bool {
+        self.passes_in_a_row() >= 2
     }
 
     fn sgf(&self, record: &GameRecord) -> Option<Result<String, SgfError>> {

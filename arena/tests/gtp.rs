@@ -1,10 +1,12 @@
 //! GTP both ways: `play --gtp` answers a scripted session exactly as GTP v2 says (ids,
-//! malformed and unknown commands, illegal moves), our client plays our server, and a match
-//! against GNU Go on 5x5 completes (skipped when GNU Go is not installed).
+//! malformed and unknown commands, illegal moves), our client plays our server, a match
+//! against GNU Go on 5x5 completes, and GNU Go cleans up the dead stones before the count
+//! (skipped when GNU Go is not installed).
 
 mod support;
 
 use rzero_arena::formats::records::{EndReason, count_agreement};
+use rzero_arena::games::ArenaGame;
 use rzero_arena::matches::run_match;
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig};
@@ -201,6 +203,55 @@ fn a_match_against_gnugo_on_5x5_completes() {
             .unwrap()
             .starts_with("counts of 2 games")
     );
+}
+
+/// GNU Go passes with its opponent's dead stones on the board, which the rules' count takes for
+/// alive. The match then resumes before the two passes for GNU Go to capture them
+/// (`kgs-genmove_cleanup`): afterwards the rules' count names GNU Go's winner, and gives its
+/// score exactly where no stones live in seki. The seeded games include ones where the first
+/// passes left the rules and GNU Go naming different winners.
+#[test]
+fn gnugo_cleans_up_dead_stones_before_the_count() {
+    if !have_gnugo() {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let gnugo = format!("gtp:{GNUGO} --mode gtp --chinese-rules --positional-superko --level 1");
+    let az = concat!("az:", env!("CARGO_MANIFEST_DIR"), "/models/go7:sims=50");
+    let out = dir.path().join("cleanup.jsonl");
+    let mut options = match_options(&[az, &gnugo], CLEANUP_GAMES, &out);
+    options.openings = 4;
+    options.concurrency = 2;
+    let start = Go::new(GoConfig::with_size(7));
+    let report = run_match(&start, &options).unwrap_or_else(|e| panic!("{e}"));
+    let winner = |score: &str| score.chars().next();
+    let mut disputes = 0;
+    for r in &report.records {
+        let counts = r.counts.as_ref().expect("played out");
+        let gnugo = counts.engine.as_deref().expect("GNU Go's final_score");
+        let passed = counts.cleanup.expect("GNU Go cleans up every game played out");
+        let first_count = replay(&start, &r.moves[..passed]).rules_score().unwrap();
+        disputes += usize::from(winner(&first_count) != winner(gnugo));
+        assert_eq!(winner(&counts.rules), winner(gnugo), "{r:?}");
+        let end = replay(&start, &r.moves);
+        assert_eq!(end.rules_score().as_ref(), Some(&counts.rules));
+        if end.scored_end(0).unwrap().seki.is_empty() {
+            assert_eq!(counts.rules, gnugo, "{r:?}");
+        }
+    }
+    assert!(disputes > 0, "no game needed its cleanup: {:?}", report.records);
+}
+
+/// Games of [`gnugo_cleans_up_dead_stones_before_the_count`].
+const CLEANUP_GAMES: u64 = 6;
+
+/// `start` after `moves`.
+fn replay(start: &Go, moves: &[String]) -> Go {
+    let mut game = start.clone();
+    for name in moves {
+        game.play(game.parse_action(name).unwrap());
+    }
+    game
 }
 
 #[test]

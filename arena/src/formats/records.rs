@@ -125,11 +125,16 @@ pub struct Counts {
     pub estimate: String,
     /// The external GTP engine's own `final_score` (GNU Go's), where one played and gave it.
     pub engine: Option<String>,
+    /// Where the engine cleaned up (KGS's cleanup phase): the number of moves played when both
+    /// players first passed. Those two passes are not in `moves`, which go on from there with
+    /// the game resumed, the engine capturing the stones it found dead before passing again.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cleanup: Option<usize>,
 }
 
-/// How the counts of `records` agree: of the games with an engine's count, how many it gives
-/// exactly as the rules' count and as rzero's `final_score`, and how many with the same winner.
-/// `None` when no game has an engine's count.
+/// How the counts of `records` agree: of the games with an engine's count (and how many of them
+/// the engine cleaned up), how many it gives exactly as the rules' count and as rzero's
+/// `final_score`, and how many with the same winner. `None` when no game has an engine's count.
 pub fn count_agreement(records: &[GameRecord]) -> Option<String> {
     let counted: Vec<(&Counts, &str)> = records
         .iter()
@@ -147,10 +152,11 @@ pub fn count_agreement(records: &[GameRecord]) -> Option<String> {
     };
     let (rules, rules_winner) = agree(|c| &c.rules);
     let (estimate, estimate_winner) = agree(|c| &c.estimate);
+    let cleaned = counted.iter().filter(|(c, _)| c.cleanup.is_some()).count();
     Some(format!(
-        "counts of {} games played out: the engine's final_score equals the rules' count in \
-         {rules} (the same winner in {rules_winner}) and rzero's final_score in {estimate} \
-         (the same winner in {estimate_winner})",
+        "counts of {} games played out ({cleaned} cleaned up by the engine): the engine's \
+         final_score equals the rules' count in {rules} (the same winner in {rules_winner}) and \
+         rzero's final_score in {estimate} (the same winner in {estimate_winner})",
         counted.len()
     ))
 }

@@ -22,6 +22,8 @@ const COMMAND_TIMEOUT: Duration = Duration::from_secs(30);
 const UNTIMED_MOVE_TIMEOUT: Duration = Duration::from_secs(300);
 /// Grace beyond a timed move's limit before the engine counts as out of time.
 const MOVE_GRACE: Duration = Duration::from_secs(2);
+/// KGS's `genmove` of the cleanup phase: the move, or a pass once every dead stone is captured.
+const CLEANUP_GENMOVE: &str = "kgs-genmove_cleanup";
 
 /// Why an engine process did not start.
 #[derive(Debug, thiserror::Error)]
@@ -147,6 +149,8 @@ pub struct GtpPlayer {
     sent_time: Option<Option<Duration>>,
     /// The move the engine generated itself (ply, action): already on its board.
     own: Option<(usize, Action)>,
+    /// Whether it cleans up (`kgs-genmove_cleanup`) for the rest of the game.
+    cleaning: bool,
 }
 
 impl GtpPlayer {
@@ -161,6 +165,7 @@ impl GtpPlayer {
             time,
             sent_time: None,
             own: None,
+            cleaning: false,
         };
         player.engine()?;
         Ok(player)
@@ -217,7 +222,8 @@ impl GtpPlayer {
         Ok(())
     }
 
-    /// Asks for a move with `command` (`genmove` or `reg_genmove`) and parses it.
+    /// Asks for a move with `command` (`genmove`, `reg_genmove` or [`CLEANUP_GENMOVE`]) and
+    /// parses it.
     fn generate<G: Game>(&mut self, game: &G, command: &str) -> Result<Turn, Failure> {
         self.sync_time()?;
         let command = format!("{command} {}", color_name(game.to_move()));
@@ -240,6 +246,7 @@ impl<G: ArenaGame> Contestant<G> for GtpPlayer {
 
     fn new_game(&mut self, start: &G, _seed: u64) -> Result<(), Failure> {
         self.own = None;
+        self.cleaning = false;
         for command in G::gtp_setup(start) {
             self.expect(&command, COMMAND_TIMEOUT)?;
         }
@@ -247,7 +254,12 @@ impl<G: ArenaGame> Contestant<G> for GtpPlayer {
     }
 
     fn turn(&mut self, game: &G) -> Result<Turn, Failure> {
-        let turn = self.generate(game, "genmove")?;
+        let command = if self.cleaning {
+            CLEANUP_GENMOVE
+        } else {
+            "genmove"
+        };
+        let turn = self.generate(game, command)?;
         if let Turn::Play(d) = &turn {
             self.own = Some((game.ply(), d.action));
         }
@@ -287,6 +299,11 @@ impl<G: ArenaGame> Contestant<G> for GtpPlayer {
 
     fn set_move_time(&mut self, time: Option<Duration>) {
         self.time = time.or(self.own_time);
+    }
+
+    fn clean_up(&mut self) -> bool {
+        self.cleaning = self.known.iter().any(|c| c == CLEANUP_GENMOVE);
+        self.cleaning
     }
 
     /// `final_score`, where the engine knows it (it has seen every move, the last included).

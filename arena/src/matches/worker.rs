@@ -7,8 +7,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::Sender;
 use std::sync::{Condvar, Mutex, MutexGuard};
 
-use rzero_engine::contest::{Ending, Loss, Played, play_game};
-use rzero_engine::{Player, Status};
+use rzero_engine::contest::{Ending, Loss, Played, Seats, play_game, play_on};
+use rzero_engine::{Game, Player, Status, parse_legal};
 
 use super::error::MatchError;
 use super::options::MatchOptions;
@@ -90,12 +90,12 @@ pub struct Context<'a, G> {
 
 /// Players of one worker, keyed by player index; a player paired with itself gets a second
 /// instance (`true`).
-type Seats<G> = HashMap<(usize, bool), Box<dyn Contestant<G>>>;
+type Roster<G> = HashMap<(usize, bool), Box<dyn Contestant<G>>>;
 
 /// Plays games until the queue is empty or `stop` is raised; a player that cannot be built
 /// stops the worker with an error message.
 pub fn work<G: ArenaGame>(cx: &Context<'_, G>, results: Sender<Result<Finished, MatchError>>) {
-    let mut seats: Seats<G> = HashMap::new();
+    let mut seats: Roster<G> = HashMap::new();
     while let Some(job) = cx.gate.take(cx.stop) {
         let outcome = play_job(cx, &mut seats, &job);
         let message = match outcome {
@@ -112,7 +112,7 @@ pub fn work<G: ArenaGame>(cx: &Context<'_, G>, results: Sender<Result<Finished, 
 
 fn play_job<G: ArenaGame>(
     cx: &Context<'_, G>,
-    seats: &mut Seats<G>,
+    seats: &mut Roster<G>,
     job: &Job,
 ) -> Result<Option<Finished>, MatchError> {
     let keys = [(job.a, false), (job.b, job.a == job.b)];
@@ -134,34 +134,100 @@ fn play_job<G: ArenaGame>(
         mix(mix(base, job.index), role)
     };
     let (sa, sb) = (seed(job.a, 0), seed(job.b, 1));
-    let played = if job.a_first {
-        play_game(cx.start, &opening, [&mut *a, &mut *b], [sa, sb], cx.stop)
+    let (mut board, seeds): (Seats<'_, G>, _) = if job.a_first {
+        ([&mut *a, &mut *b], [sa, sb])
     } else {
-        play_game(cx.start, &opening, [&mut *b, &mut *a], [sb, sa], cx.stop)
+        ([&mut *b, &mut *a], [sb, sa])
     };
-    let played = played.map(|played| {
+    let played = play_game(cx.start, &opening, again(&mut board), seeds, cx.stop)
+        .and_then(|played| cleaned_up(cx.start, played, &mut board, cx.stop));
+    let finished = played.map(|(played, cleanup)| {
         let mut record = record(cx, job, opening.len(), &played);
         if let Ending::Rules(_) = played.ending {
-            let engine = a
-                .final_count(&played.end)
-                .or_else(|| b.final_count(&played.end));
-            record.counts = counts(&played.end, engine, cx.options.seed);
+            let engine = board.iter_mut().find_map(|p| p.final_count(&played.end));
+            record.counts = counts(&played.end, engine, cleanup, cx.options.seed);
         }
         let sgf = played.end.sgf(&record);
         Finished { record, sgf }
     });
     seats.insert(keys[0], a);
     seats.insert(keys[1], b);
-    Ok(played)
+    Ok(finished)
+}
+
+/// `board` lent to one more call.
+fn again<'s, G>(board: &'s mut Seats<'_, G>) -> Seats<'s, G> {
+    let [first, second] = board;
+    [&mut **first, &mut **second]
+}
+
+/// KGS's cleanup phase. GNU Go passes with its opponent's dead stones still on the board, which
+/// the rules' count takes for alive, so the rules and GNU Go can name different winners. So when
+/// the players end a game by passing and an engine knows `kgs-genmove_cleanup`, play resumes
+/// from the position before the two passes (they leave the game), the engine capturing every
+/// stone it finds dead and the other player moving as usual, until two passes again; Go's ply
+/// cap ends a cleanup as it ends any game, so none can loop. KGS resumes only when the players
+/// dispute the dead stones; here every game an engine can clean up is cleaned up: dead stones
+/// left on the board make the rules' count differ from the engine's even where both name the
+/// same winner, and a clean board costs the engine only its pass. The game as finally played,
+/// and the moves before the first passes where there was a cleanup; `None` when stopped.
+fn cleaned_up<G: ArenaGame>(
+    start: &G,
+    played: Played<G>,
+    board: &mut Seats<'_, G>,
+    stop: &AtomicBool,
+) -> Option<(Played<G>, Option<usize>)> {
+    let passed = matches!(played.ending, Ending::Rules(_)) && played.end.passed_out();
+    let resume = played.moves.len().checked_sub(2).filter(|_| passed);
+    let before = resume.and_then(|n| replayed(start, &played.moves[..n]));
+    let (Some(resume), Some(before)) = (resume, before) else {
+        return Some((played, None));
+    };
+    // Both are asked (no short cut), so that two engines both clean up.
+    let cleaning = board.iter_mut().map(|p| p.clean_up()).fold(false, |a, b| a | b);
+    if !cleaning {
+        return Some((played, None));
+    }
+    for (player, by) in board.iter_mut().zip([Player::First, Player::Second]) {
+        if let Err(f) = player.undo(2) {
+            let ending = Ending::Lost { by, why: f.into() };
+            return Some((Played { ending, ..played }, None));
+        }
+    }
+    let mut moves = played.moves;
+    moves.truncate(resume);
+    let resumed = Played {
+        moves,
+        end: before,
+        ending: Ending::Rules(Status::Ongoing),
+    };
+    let played = play_on(resumed, again(board), stop)?;
+    Some((played, Some(resume)))
+}
+
+/// `start` after `moves`, in the game's notation; `None` where one is not legal.
+fn replayed<G: Game>(start: &G, moves: &[String]) -> Option<G> {
+    let mut game = start.clone();
+    for name in moves {
+        let action = parse_legal(&game, name).ok()?;
+        game.play(action);
+    }
+    Some(game)
 }
 
 /// The counts of a game played out to `end`, for games that are scored: the rules', rzero's
-/// `final_score` (seeded by `seed`) and the `engine`'s own.
-fn counts<G: ArenaGame>(end: &G, engine: Option<String>, seed: u64) -> Option<Counts> {
+/// `final_score` (seeded by `seed`), the `engine`'s own, and where a `cleanup` began.
+fn counts<G: ArenaGame>(
+    end: &G,
+    engine: Option<String>,
+    cleanup: Option<usize>,
+    seed: u64,
+) -> Option<Counts> {
     Some(Counts {
         rules: end.rules_score()?,
         estimate: end.scored_end(seed)?.score,
         engine,
+        cleanup,
     })
 }
 

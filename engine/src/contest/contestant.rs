@@ -72,6 +72,13 @@ pub trait Contestant<G: Game> {
         let _ = end;
         None
     }
+    /// Whether it cleans up, and if so it does from now on to the end of the game: in Go, its
+    /// moves capture every stone it finds dead before it passes (KGS's cleanup phase, GTP
+    /// `kgs-genmove_cleanup`), so the rules' count, every stone alive, agrees with its own.
+    /// `false`, changing nothing, for a player without such moves.
+    fn clean_up(&mut self) -> bool {
+        false
+    }
     /// Searches `game` for what the search shows, without moving or counting it as a turn
     /// (analysis, and pondering on the opponent's time): the tree is kept for later turns.
     /// `None` for a player without a search tree.

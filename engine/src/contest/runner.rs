@@ -110,6 +110,28 @@ fn run<G: Game>(
             return lost(by, f.into());
         }
     }
+    turns(game, &mut seats, stop)
+}
+
+/// Plays `game` on from its last position, which both seats (first mover first) follow, until
+/// the rules end it or a player loses; `None` when `stop` was raised before the end. A match
+/// resumes a game so, say, for a Go engine to clean up the dead stones.
+pub fn play_on<G: Game>(
+    mut game: Played<G>,
+    mut seats: Seats<'_, G>,
+    stop: &AtomicBool,
+) -> Option<Played<G>> {
+    game.ending = turns(&mut game, &mut seats, stop)?;
+    Some(game)
+}
+
+/// The players' turns until the end.
+fn turns<G: Game>(
+    game: &mut Played<G>,
+    seats: &mut Seats<'_, G>,
+    stop: &AtomicBool,
+) -> Option<Ending> {
+    let lost = |by: Player, why: Loss| Some(Ending::Lost { by, why });
     while !game.end.status().is_over() {
         if stop.load(Ordering::Relaxed) {
             return None;
@@ -123,7 +145,7 @@ fn run<G: Game>(
         if !game.end.is_legal(action) {
             return lost(mover, Loss::Illegal(game.end.action_name(action)));
         }
-        if let Err((by, f)) = play(game, &mut seats, action) {
+        if let Err((by, f)) = play(game, seats, action) {
             return lost(by, f.into());
         }
     }
