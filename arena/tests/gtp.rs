@@ -229,7 +229,9 @@ fn gnugo_cleans_up_dead_stones_before_the_count() {
     for r in &report.records {
         let counts = r.counts.as_ref().expect("played out");
         let gnugo = counts.engine.as_deref().expect("GNU Go's final_score");
-        let passed = counts.cleanup.expect("GNU Go cleans up every game played out");
+        let passed = counts
+            .cleanup
+            .expect("GNU Go cleans up every game played out");
         let first_count = replay(&start, &r.moves[..passed]).rules_score().unwrap();
         disputes += usize::from(winner(&first_count) != winner(gnugo));
         assert_eq!(winner(&counts.rules), winner(gnugo), "{r:?}");
@@ -239,7 +241,11 @@ fn gnugo_cleans_up_dead_stones_before_the_count() {
             assert_eq!(counts.rules, gnugo, "{r:?}");
         }
     }
-    assert!(disputes > 0, "no game needed its cleanup: {:?}", report.records);
+    assert!(
+        disputes > 0,
+        "no game needed its cleanup: {:?}",
+        report.records
+    );
 }
 
 /// Games of [`gnugo_cleans_up_dead_stones_before_the_count`].

@@ -183,8 +183,11 @@ fn cleaned_up<G: ArenaGame>(
     let (Some(resume), Some(before)) = (resume, before) else {
         return Some((played, None));
     };
-    // Both are asked (no short cut), so that two engines both clean up.
-    let cleaning = board.iter_mut().map(|p| p.clean_up()).fold(false, |a, b| a | b);
+    // Both are asked, so that two engines both clean up.
+    let mut cleaning = false;
+    for player in board.iter_mut() {
+        cleaning |= player.clean_up();
+    }
     if !cleaning {
         return Some((played, None));
     }
