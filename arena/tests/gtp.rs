@@ -169,7 +169,7 @@ fn a_match_against_gnugo_on_5x5_completes() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let gnugo = format!("gtp:{GNUGO} --mode gtp --level 1 --chinese-rules --positional-superko");
+    let gnugo = gnugo_level_1();
     let out = dir.path().join("gnugo.jsonl");
     let mut options = match_options(&["mcts:sims=300", &gnugo], 2, &out);
     options.concurrency = 2;
@@ -216,7 +216,7 @@ fn gnugo_cleans_up_dead_stones_before_the_count() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
-    let gnugo = format!("gtp:{GNUGO} --mode gtp --chinese-rules --positional-superko --level 1");
+    let gnugo = gnugo_level_1();
     let az = concat!("az:", env!("CARGO_MANIFEST_DIR"), "/models/go7:sims=50");
     let out = dir.path().join("cleanup.jsonl");
     let mut options = match_options(&[az, &gnugo], CLEANUP_GAMES, &out);
@@ -246,6 +246,11 @@ fn gnugo_cleans_up_dead_stones_before_the_count() {
         "no game needed its cleanup: {:?}",
         report.records
     );
+}
+
+/// GNU Go at level 1 under area scoring and positional superko, as docs/arena.md's measurement.
+fn gnugo_level_1() -> String {
+    format!("gtp:{GNUGO} --mode gtp --chinese-rules --positional-superko --level 1")
 }
 
 /// Games of [`gnugo_cleans_up_dead_stones_before_the_count`].
