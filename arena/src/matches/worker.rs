@@ -162,15 +162,15 @@ fn again<'s, G>(board: &'s mut Seats<'_, G>) -> Seats<'s, G> {
 }
 
 /// KGS's cleanup phase. GNU Go passes with its opponent's dead stones still on the board, which
-/// the rules' count takes for alive, so the rules and GNU Go can name different winners. So when
+/// the rules' count takes for alive, so the rules and GNU Go can name different winners. When
 /// the players end a game by passing and an engine knows `kgs-genmove_cleanup`, play resumes
 /// from the position before the two passes (they leave the game), the engine capturing every
 /// stone it finds dead and the other player moving as usual, until two passes again; Go's ply
 /// cap ends a cleanup as it ends any game, so none can loop. KGS resumes only when the players
 /// dispute the dead stones; here every game an engine can clean up is cleaned up: dead stones
 /// left on the board make the rules' count differ from the engine's even where both name the
-/// same winner, and a clean board costs the engine only its pass. The game as finally played,
-/// and the moves before the first passes where there was a cleanup; `None` when stopped.
+/// same winner, and a clean board costs the engine only its pass. Returns the game as finally
+/// played and, where there was a cleanup, the moves before the first passes; `None` when stopped.
 fn cleaned_up<G: ArenaGame>(
     start: &G,
     played: Played<G>,

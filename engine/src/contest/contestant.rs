@@ -72,10 +72,10 @@ pub trait Contestant<G: Game> {
         let _ = end;
         None
     }
-    /// Whether it cleans up, and if so it does from now on to the end of the game: in Go, its
-    /// moves capture every stone it finds dead before it passes (KGS's cleanup phase, GTP
-    /// `kgs-genmove_cleanup`), so the rules' count, every stone alive, agrees with its own.
-    /// `false`, changing nothing, for a player without such moves.
+    /// Cleans up for the rest of the game, where the player can: in Go, its moves then capture
+    /// every stone it finds dead before it passes (KGS's cleanup phase, GTP
+    /// `kgs-genmove_cleanup`), so that the rules' count, every stone alive, agrees with its own.
+    /// Whether it does; `false`, changing nothing, for a player without such moves.
     fn clean_up(&mut self) -> bool {
         false
     }
