@@ -72,6 +72,13 @@ pub trait Contestant<G: Game> {
         let _ = end;
         None
     }
+    /// Cleans up for the rest of the game, where the player can: in Go, its moves then capture
+    /// every stone it finds dead before it passes (KGS's cleanup phase, GTP
+    /// `kgs-genmove_cleanup`), so that the rules' count, every stone alive, agrees with its own.
+    /// Whether it does; `false`, changing nothing, for a player without such moves.
+    fn clean_up(&mut self) -> bool {
+        false
+    }
     /// Searches `game` for what the search shows, without moving or counting it as a turn
     /// (analysis, and pondering on the opponent's time): the tree is kept for later turns.
     /// `None` for a player without a search tree.
