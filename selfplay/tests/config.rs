@@ -276,7 +276,11 @@ fn go_inputs_are_read_checked_and_hashed() {
     assert!(inputs.komi && inputs.liberties && inputs.komi_spread == 2.0);
     let plain = Config::preset(GameKind::Go, Some(7)).unwrap();
     assert!(plain.game.inputs.is_plain());
-    assert_ne!(config.hash(), plain.hash(), "the inputs change what a run learns");
+    assert_ne!(
+        config.hash(),
+        plain.hash(),
+        "the inputs change what a run learns"
+    );
     // Written back, the section survives; a plain config writes none.
     let back = Config::from_toml(&config.to_toml(), Path::new("x.toml")).unwrap();
     assert_eq!(back, config);
