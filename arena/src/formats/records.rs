@@ -132,6 +132,24 @@ pub struct Counts {
     pub cleanup: Option<usize>,
 }
 
+/// Whether two GTP scores are the same count: `B+40` and GNU Go's `B+40.0` are.
+fn same_score(a: &str, b: &str) -> bool {
+    // Black's margin: `B+3.5` is 3.5, `W+3.5` is -3.5, `0` a draw.
+    let margin = |score: &str| -> Option<f64> {
+        if score == "0" {
+            return Some(0.0);
+        }
+        let (side, points) = score.split_once('+')?;
+        let points: f64 = points.parse().ok()?;
+        match side {
+            "B" => Some(points),
+            "W" => Some(-points),
+            _ => None,
+        }
+    };
+    a == b || margin(a).is_some_and(|m| Some(m) == margin(b))
+}
+
 /// How the counts of `records` agree: of the games with an engine's count (and how many of them
 /// the engine cleaned up), how many it gives exactly as the rules' count and as rzero's
 /// `final_score`, and how many with the same winner. `None` when no game has an engine's count.
@@ -146,7 +164,8 @@ pub fn count_agreement(records: &[GameRecord]) -> Option<String> {
     }
     let winner = |score: &str| score.chars().next().filter(|&c| c == 'B' || c == 'W');
     let agree = |pick: fn(&Counts) -> &str| {
-        let same = counted.iter().filter(|(c, e)| pick(c) == *e).count();
+        let same = counted.iter().filter(|(c, e)| same_score(pick(c), e));
+        let same = same.count();
         let winners = counted.iter().filter(|(c, e)| winner(pick(c)) == winner(e));
         (same, winners.count())
     };
@@ -345,4 +364,19 @@ pub fn completed_indices(records: &[GameRecord], match_id: &str) -> BTreeSet<u64
         .filter(|r| r.match_id == match_id)
         .map(|r| r.game_index)
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::same_score;
+
+    #[test]
+    fn scores_compare_as_counts() {
+        assert!(same_score("B+40", "B+40.0"));
+        assert!(same_score("W+3.5", "W+3.5"));
+        assert!(same_score("0", "0"));
+        assert!(!same_score("B+40", "W+40.0"));
+        assert!(!same_score("B+3.5", "B+4.5"));
+        assert!(!same_score("B+R", "B+R.0"));
+    }
 }
