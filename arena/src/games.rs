@@ -83,6 +83,12 @@ pub trait ArenaGame: Game {
         None
     }
 
+    /// The komi `config` plays at; `None` for games without komi.
+    fn config_komi(config: &Self::Config) -> Option<f32> {
+        let _ = config;
+        None
+    }
+
     /// The rules' count of the position (`B+3.5`: Go's Tromp-Taylor area with komi, every
     /// stone alive), for games that are scored.
     fn rules_score(&self) -> Option<String> {
@@ -184,6 +190,10 @@ impl ArenaGame for Go {
             ..*start.config()
         };
         Go::try_new(config).ok()
+    }
+
+    fn config_komi(config: &GoConfig) -> Option<f32> {
+        Some(config.komi)
     }
 
     fn rules_score(&self) -> Option<String> {

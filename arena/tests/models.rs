@@ -23,7 +23,7 @@ impl GameTask for Check {
         let dir = unpack(model).unwrap();
         let meta = read_meta(&dir).unwrap();
         assert_eq!(meta.game, model.game, "{}", model.name);
-        let net = load_network(&dir, &start, &Device::flex())
+        let (net, trained) = load_network(&dir, &start, &Device::flex())
             .unwrap_or_else(|e| panic!("{}: {e}", model.name));
         assert_eq!(
             net.config().num_actions,
@@ -31,7 +31,8 @@ impl GameTask for Check {
             "{}",
             model.name
         );
-        assert_eq!(net.config().input, start.shape(), "{}", model.name);
+        let seen = start.for_network(&trained);
+        assert_eq!(net.config().input, seen.shape(), "{}", model.name);
 
         let out = tempfile::tempdir().unwrap();
         let spec = format!("az:{}:sims=64", dir.display());

@@ -165,6 +165,16 @@ pub trait Game: Clone + Send + Sync + fmt::Display + fmt::Debug + 'static {
         config.clone()
     }
 
+    /// This position as a network trained under `trained` reads it: the rules (board, komi)
+    /// stay this game's, the input settings (the planes [`Game::encode`] writes) become
+    /// `trained`'s, so a player encodes with its own network's inputs whatever the match's
+    /// configuration. The position itself by default, and wherever the two cannot be combined
+    /// (the checkpoint check then names the difference).
+    fn for_network(&self, trained: &Self::Config) -> Self {
+        let _ = trained;
+        self.clone()
+    }
+
     /// The start of one self-play game from this position: the position itself unless the
     /// configuration asks self-play to vary something (Go's komi). Draws from `rng` only then,
     /// so runs that vary nothing keep the random stream they had.

@@ -109,3 +109,34 @@ fn a_spread_without_the_komi_plane_is_refused() {
     let err = Go::try_new(config).expect_err("refused");
     assert!(err.to_string().contains("needs inputs.komi"), "{err}");
 }
+
+#[test]
+fn a_position_read_with_a_networks_inputs_keeps_its_rules_and_encodes_as_if_played_so() {
+    let levers = GoInputs {
+        liberties: true,
+        komi_spread: 2.0,
+        ..KOMI
+    };
+    let (mut plain, mut native) = (go(7, 5.5, GoInputs::default()), go(7, 5.5, levers));
+    for action in [24, 25, 17, 18, 31, 49, 23] {
+        plain.play(action);
+        native.play(action);
+    }
+    let trained = *go(7, 9.0, levers).config();
+    let seen = plain.for_network(&trained);
+    assert_eq!(seen.config().komi, 5.5, "the match's komi");
+    assert_eq!(seen.config().inputs, GoInputs { komi_spread: 0.0, ..levers });
+    let encoded = |game: &Go| {
+        let mut out = vec![0.0; game.shape().len()];
+        game.encode(&mut out);
+        out
+    };
+    assert_eq!(encoded(&seen), encoded(&native));
+    assert_eq!(seen.status(), plain.status());
+
+    let other_history = GoConfig {
+        history: 4,
+        ..trained
+    };
+    assert_eq!(plain.for_network(&other_history).config(), plain.config());
+}

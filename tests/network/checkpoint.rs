@@ -131,7 +131,7 @@ fn mismatched_checkpoints_fail_with_one_clear_line() {
     fs::write(dir.join(META_FILE), serde_json::to_vec(&meta).unwrap()).unwrap();
     assert_eq!(
         load_error(&dir, &game, &config),
-        r#"checkpoint is for tictactoe with config {"size":4}, not {}"#
+        r#"checkpoint is for tictactoe with config {"size":4}, which this build does not know"#
     );
 }
 

@@ -15,7 +15,6 @@ use std::time::Duration;
 
 use rzero_engine::bot::{Bot, Decision, MctsBot, RandomBot};
 use rzero_engine::evaluators::RolloutEvaluator;
-use rzero_engine::network::InferenceNet;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
 use rzero_engine::td::{TdBot, ValueTable};
@@ -228,7 +227,7 @@ pub fn build<G: ArenaGame>(
             fpu,
             sym,
         } => {
-            let net: InferenceNet = load_network(path, start, device)?;
+            let (net, trained) = load_network(path, start, device)?;
             let (sims, search, batch, c, fpu, sym) = (*sims, *search, *batch, *c, *fpu, *sym);
             Box::new(move |start, seed, time| {
                 let settings = AzSettings {
@@ -241,7 +240,7 @@ pub fn build<G: ArenaGame>(
                     time,
                     seed,
                 };
-                az_bot(&net, start, settings)
+                az_bot(&net, &trained, start, settings)
             })
         }
         Kind::Solver => {

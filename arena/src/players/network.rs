@@ -4,14 +4,14 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use rzero_engine::Game;
+use rzero_engine::{Action, Game};
 use rzero_engine::bot::{Bot, BotError, Decision, MctsBot};
 use rzero_engine::evaluator::Evaluator;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};
 use rzero_engine::run::RunDir;
-use rzero_engine::search::{Algorithm, Budget, SearchConfig};
+use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
 
 use super::error::PlayerError;
 use crate::games::ArenaGame;
@@ -28,12 +28,13 @@ pub fn resolve_checkpoint(path: &Path) -> Result<PathBuf, PlayerError> {
 }
 
 /// Loads the network of the checkpoint `path` names onto `device`, checking that it plays
-/// `start`'s game and configuration.
-pub fn load_network<G: Game>(
+/// `start`'s game and configuration as read with its own inputs ([`Game::for_network`]), and
+/// the configuration it was trained under.
+pub fn load_network<G: ArenaGame>(
     path: &Path,
     start: &G,
     device: &Device,
-) -> Result<InferenceNet, PlayerError> {
+) -> Result<(InferenceNet, G::Config), PlayerError> {
     let dir = resolve_checkpoint(path)?;
     let meta = checkpoint::read_meta(&dir)?;
     if meta.game != G::NAME {
@@ -43,8 +44,33 @@ pub fn load_network<G: Game>(
             wanted: G::NAME,
         });
     }
-    let (net, _) = checkpoint::load(&dir, start, &meta.net, device)?;
-    Ok(InferenceNet::from_net(&net, device))
+    let trained = checkpoint::trained_config::<G>(&meta)?;
+    let seen = at_trained_komi(&start.for_network(&trained), &trained, &dir);
+    let (net, _) = checkpoint::load(&dir, &seen, &meta.net, device)?;
+    Ok((InferenceNet::from_net(&net, device), trained))
+}
+
+/// `seen`, or, where its network cannot see komi and was trained at another, `seen` at the
+/// network's komi for the checkpoint check, with a warning: such a network still plays any komi,
+/// as after GTP's `komi`, but its win rates are those of its own.
+fn at_trained_komi<G: ArenaGame>(seen: &G, trained: &G::Config, dir: &Path) -> G {
+    if G::network_key(seen.config()) == G::network_key(trained) {
+        return seen.clone();
+    }
+    let (Some(komi), Some(playing)) = (G::config_komi(trained), G::config_komi(seen.config()))
+    else {
+        return seen.clone();
+    };
+    match G::with_komi(seen, komi) {
+        Some(at) if G::network_key(at.config()) == G::network_key(trained) => {
+            eprintln!(
+                "warning: {} was trained at komi {komi} without a komi input; at komi {playing} its win rates are still komi {komi}'s",
+                dir.display()
+            );
+            at
+        }
+        _ => seen.clone(),
+    }
 }
 
 /// How an `az` player searches.
@@ -71,6 +97,24 @@ pub struct AzSettings {
 /// A bot playing `net` in games like `start` (never a move the game says to avoid unless every
 /// other loses, see [`ArenaGame::avoided`]).
 pub fn az_bot<G: ArenaGame>(
+    net: &InferenceNet,
+    trained: &G::Config,
+    start: &G,
+    settings: AzSettings,
+) -> Result<Box<dyn Bot<G>>, PlayerError> {
+    let seen = start.for_network(trained);
+    let bot = net_bot(net, &seen, settings)?;
+    if seen.config() == start.config() {
+        return Ok(bot);
+    }
+    Ok(Box::new(ForNetwork {
+        bot,
+        trained: trained.clone(),
+    }))
+}
+
+/// [`az_bot`] for positions already read with the network's inputs.
+fn net_bot<G: ArenaGame>(
     net: &InferenceNet,
     start: &G,
     settings: AzSettings,
@@ -112,6 +156,40 @@ pub fn az_bot<G: ArenaGame>(
     config.seed = settings.seed;
     let bot = MctsBot::new("az", config, evaluator)?.avoiding(G::avoided);
     Ok(Box::new(bot))
+}
+
+/// A bot whose network reads positions with other inputs than the match's: every position is
+/// handed on as [`Game::for_network`] reads it.
+struct ForNetwork<G: Game> {
+    bot: Box<dyn Bot<G>>,
+    trained: G::Config,
+}
+
+impl<G: Game> Bot<G> for ForNetwork<G> {
+    fn name(&self) -> String {
+        self.bot.name()
+    }
+
+    fn choose(&mut self, game: &G) -> Result<Decision, BotError> {
+        self.bot.choose(&game.for_network(&self.trained))
+    }
+
+    fn observe(&mut self, game: &G, action: Action) {
+        self.bot.observe(&game.for_network(&self.trained), action);
+    }
+
+    fn reset(&mut self) {
+        self.bot.reset();
+    }
+
+    fn choose_watched(
+        &mut self,
+        game: &G,
+        go_on: &mut dyn FnMut(&Search<G>) -> bool,
+    ) -> Option<Result<Decision, BotError>> {
+        self.bot
+            .choose_watched(&game.for_network(&self.trained), go_on)
+    }
 }
 
 /// The policy head's most likely move, no search.

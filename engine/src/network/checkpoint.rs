@@ -203,12 +203,9 @@ fn check_optimizer_state(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
-/// Fails with one line naming the first mismatch between a checkpoint and what is asked for.
-pub fn check_meta<G: Game>(
-    meta: &CheckpointMeta,
-    game: &G,
-    expected: &NetConfig,
-) -> Result<(), NetError> {
+/// The game configuration a checkpoint was trained under; an error for another game's
+/// checkpoint, or one whose configuration this game cannot read back exactly.
+pub fn trained_config<G: Game>(meta: &CheckpointMeta) -> Result<G::Config, NetError> {
     if meta.game != G::NAME {
         return Err(NetError(format!(
             "checkpoint is for {}, not {}",
@@ -223,8 +220,23 @@ pub fn check_meta<G: Game>(
         ))
     })?;
     // A stored config that does not serialize back to itself has fields this game lacks.
-    let foreign = serde_json::to_value(&stored).ok().as_ref() != Some(&meta.game_config);
-    if foreign || G::network_key(&stored) != G::network_key(game.config()) {
+    if serde_json::to_value(&stored).ok().as_ref() != Some(&meta.game_config) {
+        return Err(NetError(format!(
+            "checkpoint is for {} with config {}, which this build does not know",
+            meta.game, meta.game_config
+        )));
+    }
+    Ok(stored)
+}
+
+/// Fails with one line naming the first mismatch between a checkpoint and what is asked for.
+pub fn check_meta<G: Game>(
+    meta: &CheckpointMeta,
+    game: &G,
+    expected: &NetConfig,
+) -> Result<(), NetError> {
+    let stored = trained_config::<G>(meta)?;
+    if G::network_key(&stored) != G::network_key(game.config()) {
         let config = serde_json::to_value(game.config()).unwrap_or(serde_json::Value::Null);
         return Err(NetError(format!(
             "checkpoint is for {} with config {}, not {}",

@@ -4,7 +4,7 @@ use rand::Rng;
 use rzero_engine::{Action, Game, NotationError, Player, Shape, Status, Symmetry};
 
 use super::zobrist::WHITE_TO_MOVE;
-use super::{Go, GoConfig, encode, notation};
+use super::{Go, GoConfig, GoInputs, encode, notation};
 
 /// Rejection-sampling tries (with replacement) before `random_action` switches to sampling
 /// without replacement, which always finishes but first copies the empty points.
@@ -117,6 +117,19 @@ impl Game for Go {
             key.komi = 0.0;
         }
         key
+    }
+
+    /// Takes `trained`'s inputs (its spread left out); the history length cannot change, since
+    /// the position keeps only as many earlier boards as its own.
+    fn for_network(&self, trained: &GoConfig) -> Self {
+        let mut seen = self.clone();
+        if trained.history == self.config.history {
+            seen.config.inputs = GoInputs {
+                komi_spread: 0.0,
+                ..trained.inputs
+            };
+        }
+        seen
     }
 
     /// Komi drawn uniformly from `komi ± inputs.komi_spread` in steps of 0.5.
