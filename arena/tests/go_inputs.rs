@@ -64,19 +64,29 @@ fn a_komi_aware_network_plays_any_komi_and_a_plain_one_warns() {
     let args = |player: &str, komi: &'static str| {
         let spec = format!("az:{player}:sims=4");
         play(
-            &["--game", "go", "--size", "7", "--komi", komi, "--player", &spec],
+            &[
+                "--game", "go", "--size", "7", "--komi", komi, "--player", &spec,
+            ],
             "d4\nquit\n",
         )
     };
 
     let aware = args(&levers, "6.5");
     assert!(aware.status.success(), "{}", stderr(&aware));
-    assert!(stdout(&aware).contains("rzero (W) plays "), "{}", stdout(&aware));
+    assert!(
+        stdout(&aware).contains("rzero (W) plays "),
+        "{}",
+        stdout(&aware)
+    );
     assert!(!stderr(&aware).contains("warning"), "{}", stderr(&aware));
 
     let warned = args(&plain, "9");
     assert!(warned.status.success(), "{}", stderr(&warned));
-    assert!(stdout(&warned).contains("rzero (W) plays "), "{}", stdout(&warned));
+    assert!(
+        stdout(&warned).contains("rzero (W) plays "),
+        "{}",
+        stdout(&warned)
+    );
     assert_contains(
         &stderr(&warned),
         &["warning: ", "trained at komi 7.5 without a komi input"],

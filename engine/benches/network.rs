@@ -25,7 +25,9 @@ use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use rzero_engine::Shape;
 use rzero_engine::network::model::ConvBn;
-use rzero_engine::network::{Batch, InferenceNet, Net, NetConfig, NetSize, TrainConfig, Trainer};
+use rzero_engine::network::{
+    Batch, InferenceNet, Isa, Net, NetConfig, NetSize, TrainConfig, Trainer,
+};
 
 /// Timing budget per measurement.
 struct Budget {
@@ -198,6 +200,12 @@ fn bench_inference(
         if csv {
             continue;
         }
+        // The kernels of every other instruction set this CPU runs, against the best one above.
+        for isa in Isa::available().into_iter().skip(1) {
+            let net = InferenceNet::on_cpu(trainer.net(), isa);
+            let rate = measure(budget, batch, || predict(&net, 1));
+            report(&format!("rzero-t1, {isa:?} kernels"), batch, flops, rate);
+        }
         let rate = measure(budget, batch, || {
             std::hint::black_box(plain.predict(&inputs, batch));
         });
@@ -271,6 +279,13 @@ fn main() {
             trial: Duration::from_secs(1),
         }
     };
+    if !csv {
+        println!(
+            "CPU kernels: {:?} (this CPU runs {:?})",
+            Isa::detect(),
+            Isa::available()
+        );
+    }
     // The sizes of the ONNX Runtime reference (`ort_c4_reference.py`), so figures compare.
     let nets = [
         (

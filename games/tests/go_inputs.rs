@@ -125,7 +125,13 @@ fn a_position_read_with_a_networks_inputs_keeps_its_rules_and_encodes_as_if_play
     let trained = *go(7, 9.0, levers).config();
     let seen = plain.for_network(&trained);
     assert_eq!(seen.config().komi, 5.5, "the match's komi");
-    assert_eq!(seen.config().inputs, GoInputs { komi_spread: 0.0, ..levers });
+    assert_eq!(
+        seen.config().inputs,
+        GoInputs {
+            komi_spread: 0.0,
+            ..levers
+        }
+    );
     let encoded = |game: &Go| {
         let mut out = vec![0.0; game.shape().len()];
         game.encode(&mut out);

@@ -4,7 +4,6 @@
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use rzero_engine::{Action, Game};
 use rzero_engine::bot::{Bot, BotError, Decision, MctsBot};
 use rzero_engine::evaluator::Evaluator;
 use rzero_engine::network::burn::tensor::Device;
@@ -12,6 +11,7 @@ use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};
 use rzero_engine::run::RunDir;
 use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
+use rzero_engine::{Action, Game};
 
 use super::error::PlayerError;
 use crate::games::ArenaGame;

@@ -241,6 +241,9 @@ impl CpuNet {
                     #[cfg(target_arch = "x86_64")]
                     // SAFETY: `Isa::Avx512` is only detected on CPUs with AVX-512F.
                     Isa::Avx512 => unsafe { self.chunk_avx512(job, s) },
+                    #[cfg(target_arch = "x86_64")]
+                    // SAFETY: `Isa::Avx2` is only detected on CPUs with AVX2 and FMA.
+                    Isa::Avx2 => unsafe { self.chunk_avx2(job, s) },
                     _ => self.chunk::<super::kernels::Lanes>(job, s),
                 }
             }
@@ -251,6 +254,12 @@ impl CpuNet {
     #[target_feature(enable = "avx512f")]
     fn chunk_avx512(&self, job: Chunk, s: &mut Scratch) {
         self.chunk::<super::kernels::Zmm>(job, s);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    fn chunk_avx2(&self, job: Chunk, s: &mut Scratch) {
+        self.chunk::<super::kernels::Ymm2>(job, s);
     }
 
     /// The forward pass of one chunk.

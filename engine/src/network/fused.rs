@@ -59,8 +59,13 @@ impl InferenceNet {
         }
     }
 
-    /// Folds `net` for the CPU kernels of `isa`.
-    pub(crate) fn on_cpu(net: &Net, isa: Isa) -> InferenceNet {
+    /// Folds `net` for the CPU kernels of `isa`, which must be one of [`Isa::available`] (the
+    /// default is the best, [`Isa::detect`]; benchmarks compare the others).
+    pub fn on_cpu(net: &Net, isa: Isa) -> InferenceNet {
+        assert!(
+            Isa::available().contains(&isa),
+            "this CPU cannot run the {isa:?} kernels"
+        );
         InferenceNet {
             config: net.config,
             device: Device::flex(),
@@ -382,11 +387,11 @@ mod tests {
                 .map(|i| ((i * 13 + i / 7) % 4 == 0) as u8 as f32)
                 .collect();
             let (want_p, want_v) = net.predict(&inputs, n);
-            let engines = [
-                InferenceNet::on_cpu(&net, Isa::detect()),
-                InferenceNet::on_cpu(&net, Isa::Portable),
-                InferenceNet::tensor_program(&net, &Device::flex()),
-            ];
+            let mut engines: Vec<InferenceNet> = Isa::available()
+                .into_iter()
+                .map(|isa| InferenceNet::on_cpu(&net, isa))
+                .collect();
+            engines.push(InferenceNet::tensor_program(&net, &Device::flex()));
             for engine in engines {
                 for threads in [1, 3] {
                     let (p, v) = engine.predict_threads(&inputs, n, threads);

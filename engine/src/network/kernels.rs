@@ -1,10 +1,11 @@
 //! Vector arithmetic and the matrix product at the heart of the CPU inference path.
 //!
 //! Every kernel is written once, generic over a [`Vector`] of [`LANES`] floats, and instantiated
-//! twice: with AVX-512 registers (picked at run time where the CPU has them) and with plain arrays
-//! that any CPU runs. The product keeps a tile of `R` rows by `NB` vectors of output in registers
-//! and streams the shared dimension through them: per step, `NB` weight loads and `R` broadcasts
-//! feed `R * NB` fused multiply-adds, so it runs at the CPU's multiply-add rate.
+//! three times: with AVX-512 registers or pairs of AVX2 registers (picked at run time where the
+//! CPU has them) and with plain arrays that any CPU runs. The product keeps a tile of `R` rows by
+//! `NB` vectors of output in registers and streams the shared dimension through them: per step,
+//! `NB` weight loads and `R` broadcasts feed `R * NB` fused multiply-adds, so it runs at the
+//! CPU's multiply-add rate. The tile is sized to the register file each vector type fills.
 
 /// Floats per vector. Packed weight matrices pad their columns to a multiple of this.
 pub const LANES: usize = 16;
@@ -19,6 +20,8 @@ pub fn padded(n: usize) -> usize {
 pub enum Isa {
     /// 512-bit registers and fused multiply-add (x86-64 with AVX-512F).
     Avx512,
+    /// Pairs of 256-bit registers and fused multiply-add (x86-64 with AVX2 and FMA).
+    Avx2,
     /// Plain arrays, for any CPU.
     Portable,
 }
@@ -26,17 +29,34 @@ pub enum Isa {
 impl Isa {
     /// The best the running CPU supports.
     pub fn detect() -> Isa {
+        Isa::available()[0]
+    }
+
+    /// Every instruction set the running CPU supports, best first.
+    pub fn available() -> Vec<Isa> {
+        let mut found = Vec::new();
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            return Isa::Avx512;
+        {
+            if std::arch::is_x86_feature_detected!("avx512f") {
+                found.push(Isa::Avx512);
+            }
+            if std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma")
+            {
+                found.push(Isa::Avx2);
+            }
         }
-        Isa::Portable
+        found.push(Isa::Portable);
+        found
     }
 }
 
 /// `LANES` floats in a register (or an array standing in for one). Loads and stores take raw
 /// pointers to `LANES` readable (writable) floats.
 pub trait Vector: Copy {
+    /// The machine registers one vector takes (of a file of 32 AVX-512, 16 AVX2 or 16 SSE
+    /// registers): the product sizes its output tile so the accumulators stay in registers.
+    const REGISTERS: usize;
     /// All zeros.
     fn zero() -> Self;
     /// `x` in every lane.
@@ -72,6 +92,8 @@ impl Lanes {
 }
 
 impl Vector for Lanes {
+    // Four SSE registers where the compiler has nothing wider.
+    const REGISTERS: usize = 4;
     #[inline(always)]
     fn zero() -> Self {
         Lanes([0.0; LANES])
@@ -126,6 +148,7 @@ mod avx512 {
     // SAFETY (every method): the kernels use this type only where `Isa::detect` found AVX-512F
     // (inlined into functions compiled for it, or in tests, as plain calls).
     impl Vector for Zmm {
+        const REGISTERS: usize = 1;
         #[inline(always)]
         fn zero() -> Self {
             Zmm(unsafe { _mm512_setzero_ps() })
@@ -161,6 +184,70 @@ mod avx512 {
     }
 }
 
+#[cfg(target_arch = "x86_64")]
+pub use avx2::Ymm2;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use std::arch::x86_64::*;
+
+    use super::Vector;
+
+    /// Two AVX2 registers, low and high eight lanes. Only used inside functions compiled for AVX2
+    /// and FMA, after [`super::Isa::detect`] found them.
+    #[derive(Clone, Copy)]
+    pub struct Ymm2(__m256, __m256);
+
+    // SAFETY (every method): the kernels use this type only where `Isa::detect` found AVX2 and
+    // FMA (inlined into functions compiled for them, or in tests, as plain calls).
+    impl Vector for Ymm2 {
+        const REGISTERS: usize = 2;
+        #[inline(always)]
+        fn zero() -> Self {
+            unsafe { Ymm2(_mm256_setzero_ps(), _mm256_setzero_ps()) }
+        }
+        #[inline(always)]
+        fn splat(x: f32) -> Self {
+            unsafe { Ymm2(_mm256_set1_ps(x), _mm256_set1_ps(x)) }
+        }
+        #[inline(always)]
+        unsafe fn load(p: *const f32) -> Self {
+            unsafe { Ymm2(_mm256_loadu_ps(p), _mm256_loadu_ps(p.add(8))) }
+        }
+        #[inline(always)]
+        unsafe fn store(self, p: *mut f32) {
+            unsafe {
+                _mm256_storeu_ps(p, self.0);
+                _mm256_storeu_ps(p.add(8), self.1);
+            }
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            unsafe {
+                Ymm2(
+                    _mm256_fmadd_ps(self.0, b.0, c.0),
+                    _mm256_fmadd_ps(self.1, b.1, c.1),
+                )
+            }
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            unsafe { Ymm2(_mm256_add_ps(self.0, b.0), _mm256_add_ps(self.1, b.1)) }
+        }
+        #[inline(always)]
+        fn sub(self, b: Self) -> Self {
+            unsafe { Ymm2(_mm256_sub_ps(self.0, b.0), _mm256_sub_ps(self.1, b.1)) }
+        }
+        #[inline(always)]
+        fn relu(self) -> Self {
+            unsafe {
+                let zero = _mm256_setzero_ps();
+                Ymm2(_mm256_max_ps(self.0, zero), _mm256_max_ps(self.1, zero))
+            }
+        }
+    }
+}
+
 /// A matrix operand: `rows` rows of which row `r` starts at `ptr + r * stride`.
 #[derive(Clone, Copy)]
 pub struct Rows<'a> {
@@ -188,17 +275,23 @@ pub fn matmul<V: Vector>(
     assert!(rows == 0 || out.len() >= (rows - 1) * out_stride + cols);
     let mut col = 0;
     while col < cols {
-        match (cols - col) / LANES {
-            1 => col_panel::<V, 12, 1>(a, rows, k, w, cols, col, out, out_stride),
-            2 => col_panel::<V, 12, 2>(a, rows, k, w, cols, col, out, out_stride),
-            3 => col_panel::<V, 8, 3>(a, rows, k, w, cols, col, out, out_stride),
-            _ => col_panel::<V, 6, 4>(a, rows, k, w, cols, col, out, out_stride),
-        }
-        col += LANES * 4;
+        // At most 24 of 32 AVX-512 registers, or 12 of 16 AVX2 (SSE) registers, hold
+        // accumulators; the rest hold the weights and the broadcast.
+        let vectors = match (V::REGISTERS, (cols - col) / LANES) {
+            (1, 1) => col_panel::<V, 12, 1>(a, rows, k, w, cols, col, out, out_stride),
+            (1, 2) => col_panel::<V, 12, 2>(a, rows, k, w, cols, col, out, out_stride),
+            (1, 3) => col_panel::<V, 8, 3>(a, rows, k, w, cols, col, out, out_stride),
+            (1, _) => col_panel::<V, 6, 4>(a, rows, k, w, cols, col, out, out_stride),
+            (2, 1) => col_panel::<V, 6, 1>(a, rows, k, w, cols, col, out, out_stride),
+            (2, _) => col_panel::<V, 3, 2>(a, rows, k, w, cols, col, out, out_stride),
+            _ => col_panel::<V, 3, 1>(a, rows, k, w, cols, col, out, out_stride),
+        };
+        col += LANES * vectors;
     }
 }
 
-/// Columns `col..col + NB * LANES` of the product, `R` rows at a time (then one at a time).
+/// Columns `col..col + NB * LANES` of the product, `R` rows at a time (then one at a time);
+/// returns `NB`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn col_panel<V: Vector, const R: usize, const NB: usize>(
@@ -210,7 +303,7 @@ fn col_panel<V: Vector, const R: usize, const NB: usize>(
     col: usize,
     out: &mut [f32],
     out_stride: usize,
-) {
+) -> usize {
     let (a_ptr, w_ptr, out_ptr) = (a.data.as_ptr(), w[col..].as_ptr(), out.as_mut_ptr());
     let mut r = 0;
     while r < rows {
@@ -227,6 +320,7 @@ fn col_panel<V: Vector, const R: usize, const NB: usize>(
             }
         }
     }
+    NB
 }
 
 /// One `R x (NB * LANES)` output tile: `R * NB` accumulators in registers.
@@ -291,17 +385,19 @@ mod tests {
                 let a: Vec<f32> = (0..rows * k).map(value).collect();
                 let w: Vec<f32> = (0..k * cols).map(|i| value(i + 3)).collect();
                 let want = reference(&a, rows, k, &w, cols);
-                for isa in [Isa::detect(), Isa::Portable] {
+                for isa in Isa::available() {
                     let mut out = vec![f32::NAN; rows * cols];
                     let a = Rows {
                         data: &a,
                         stride: k,
                     };
-                    // Outside a function compiled for AVX-512 the vector methods are calls, not
+                    // Outside a function compiled for the ISA the vector methods are calls, not
                     // inlined instructions: slow, but the same arithmetic.
                     match isa {
                         #[cfg(target_arch = "x86_64")]
                         Isa::Avx512 => matmul::<Zmm>(a, rows, k, &w, cols, &mut out, cols),
+                        #[cfg(target_arch = "x86_64")]
+                        Isa::Avx2 => matmul::<Ymm2>(a, rows, k, &w, cols, &mut out, cols),
                         _ => matmul::<Lanes>(a, rows, k, &w, cols, &mut out, cols),
                     }
                     for (x, y) in out.iter().zip(&want) {

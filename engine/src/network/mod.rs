@@ -48,5 +48,6 @@ pub use device::{DeviceChoice, DeviceError};
 pub use error::NetError;
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
+pub use kernels::Isa;
 pub use model::Net;
 pub use train::{Batch, Losses, OptimizerKind, TrainConfig, Trainer, value_target};
