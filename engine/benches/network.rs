@@ -94,6 +94,7 @@ fn random_batch(n: usize, config: &NetConfig, rng: &mut SmallRng) -> Batch {
         policy,
         value: (0..n).map(|_| rng.random_range(-1.0..1.0)).collect(),
         mask,
+        ..Batch::default()
     }
 }
 

@@ -175,6 +175,20 @@ pub trait Game: Clone + Send + Sync + fmt::Display + fmt::Debug + 'static {
         self.clone()
     }
 
+    /// Who owns each cell at the end of this finished game, the ownership head's target: +1 the
+    /// first player, -1 the second, 0 neither, in cell order (`row * width + col`). `None`, the
+    /// default, for games without territory.
+    fn final_ownership(&self) -> Option<Vec<i8>> {
+        None
+    }
+
+    /// The final score margin of this finished game for the first player, the score head's
+    /// target (Go: Black's area minus White's, minus komi). `None`, the default, for games not
+    /// scored in points.
+    fn final_score(&self) -> Option<f32> {
+        None
+    }
+
     /// The start of one self-play game from this position: the position itself unless the
     /// configuration asks self-play to vary something (Go's komi). Draws from `rng` only then,
     /// so runs that vary nothing keep the random stream they had.

@@ -156,6 +156,29 @@ fn check_end(go: &Go, record: &Record) -> Result<(), String> {
             record.tt_area.score_black_minus_white
         ));
     }
+    // The ownership and score heads' targets: each point's owner in the same count.
+    let owners = go.final_ownership().ok_or("no final ownership")?;
+    let count = |owner: i8| owners.iter().filter(|&&o| o == owner).count() as u32;
+    let stones_own = record
+        .final_board
+        .chars()
+        .zip(&owners)
+        .all(|(c, &o)| match c {
+            'X' => o == 1,
+            'O' => o == -1,
+            _ => true,
+        });
+    if owners.len() != record.size * record.size
+        || !stones_own
+        || (count(1), count(-1)) != want
+        || go.final_score() != Some(record.tt_area.score_black_minus_white)
+    {
+        return Err(format!(
+            "end: ownership counts {:?} and score {:?}, expected {want:?}",
+            (count(1), count(-1)),
+            go.final_score()
+        ));
+    }
     // The recorded score has a half-point komi, so its sign names the winner.
     let winner = if record.tt_area.score_black_minus_white > 0.0 {
         Player::First

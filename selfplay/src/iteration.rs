@@ -132,6 +132,8 @@ pub(crate) fn train_config(config: &Config, lr: f64) -> TrainConfig {
         optimizer,
         learning_rate: lr,
         weight_decay: t.weight_decay,
+        ownership_weight: t.ownership_weight,
+        score_weight: t.score_weight,
         ..TrainConfig::default()
     }
 }
@@ -336,6 +338,8 @@ impl Trained {
             metrics.loss_total = Some(l.total);
             metrics.loss_value = Some(l.value);
             metrics.loss_policy = Some(l.policy);
+            metrics.loss_ownership = l.ownership;
+            metrics.loss_score = l.score;
         }
         if let Some(d) = self.diagnostics {
             metrics.policy_entropy = Some(d.entropy);

@@ -17,6 +17,10 @@ pub struct MeanLosses {
     pub value: f64,
     /// Mean policy loss.
     pub policy: f64,
+    /// Mean ownership loss (`None` without the head).
+    pub ownership: Option<f64>,
+    /// Mean score loss (`None` without the head).
+    pub score: Option<f64>,
 }
 
 /// The network's policy entropy and value accuracy on a batch.
@@ -45,6 +49,8 @@ fn to_net_batch(b: replay::Batch, training: &TrainingSection) -> Batch {
         inputs: b.planes,
         policy: b.policies,
         mask: b.masks,
+        ownership: b.ownership,
+        score: b.score,
     }
 }
 
@@ -68,6 +74,13 @@ pub fn train_steps(
         sum.total += f64::from(losses.total);
         sum.value += f64::from(losses.value);
         sum.policy += f64::from(losses.policy);
+        let add = |sum: &mut Option<f64>, loss: Option<f32>| {
+            if let Some(loss) = loss {
+                *sum = Some(sum.unwrap_or(0.0) + f64::from(loss));
+            }
+        };
+        add(&mut sum.ownership, losses.ownership);
+        add(&mut sum.score, losses.score);
         done += 1;
         report(&mean(&sum, done));
     }
@@ -80,6 +93,8 @@ fn mean(sum: &MeanLosses, n: usize) -> MeanLosses {
         total: sum.total / n,
         value: sum.value / n,
         policy: sum.policy / n,
+        ownership: sum.ownership.map(|s| s / n),
+        score: sum.score.map(|s| s / n),
     }
 }
 

@@ -315,10 +315,18 @@ fn play_move<G: Game>(
     if !status.is_over() {
         return Ok(None);
     }
+    let end = search.root();
+    let (ownership, score) = (end.final_ownership(), end.final_score());
     let samples = std::mem::take(&mut slot.pending)
         .into_iter()
         .map(|(mut sample, mover)| {
             sample.z = status.value_for(mover).unwrap_or(0.0);
+            // Targets for the side to move: the first player's, or their negation.
+            let sign = if mover == Player::First { 1 } else { -1 };
+            if let Some(owners) = &ownership {
+                sample.ownership = owners.iter().map(|&o| sign * o).collect();
+            }
+            sample.score = score.map(|s| f32::from(sign) * s);
             sample
         })
         .collect();

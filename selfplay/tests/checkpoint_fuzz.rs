@@ -47,6 +47,7 @@ fn batch() -> Batch {
         policy: vec![1.0 / 9.0; 9],
         value: vec![0.0],
         mask: vec![true; 9],
+        ..Batch::default()
     }
 }
 

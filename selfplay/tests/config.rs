@@ -293,3 +293,33 @@ fn go_inputs_are_read_checked_and_hashed() {
     let other = "[game]\nname = \"connect4\"\n[game.inputs]\nliberties = true\n";
     assert!(error_of(other, &Overrides::default()).contains("inputs apply to go only"));
 }
+
+#[test]
+fn the_auxiliary_heads_are_read_weighted_and_go_only() {
+    let dir = common::tempdir();
+    let text = "[network]\nownership = true\nscore = true\n\n[training]\nownership_weight = 1.0\n";
+    let path = common::write_file(dir.path(), "run.toml", text);
+    let config = resolve(Some(&path), &go_flags()).unwrap();
+    assert!(config.network.ownership && config.network.score);
+    assert_eq!(config.training.ownership_weight, 1.0);
+    let plain = Config::preset(GameKind::Go, None).unwrap();
+    assert!(!plain.network.ownership && !plain.network.score);
+    assert_ne!(
+        config.hash(),
+        plain.hash(),
+        "the heads change what a run learns"
+    );
+    let back = Config::from_toml(&config.to_toml(), Path::new("x.toml")).unwrap();
+    assert_eq!(back, config);
+    // A plain network writes no head keys, so its architecture reads as before.
+    assert!(!plain.to_toml().contains("ownership ="));
+
+    let other = "[game]\nname = \"connect4\"\n[network]\nownership = true\n";
+    let err = error_of(other, &Overrides::default());
+    assert!(
+        err.contains("network.ownership = true: needs a game with territory"),
+        "{err}"
+    );
+    let negative = "[training]\nscore_weight = -1.0\n";
+    assert!(error_of(negative, &go_flags()).contains("training.score_weight = -1"));
+}

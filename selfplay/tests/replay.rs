@@ -58,6 +58,33 @@ fn chunks_round_trip_for_every_game() {
 }
 
 #[test]
+fn a_format_1_chunk_of_an_earlier_build_still_reads_without_the_new_targets() {
+    let fixture = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/chunk-format1-tictactoe.bin"
+    );
+    let chunk = read_chunk(std::path::Path::new(fixture), &ttt_spec()).unwrap();
+    assert_eq!((chunk.header.format, chunk.header.iteration), (1, 0));
+    assert_eq!(chunk.samples.len() as u64, chunk.header.samples);
+    assert!(
+        chunk.samples.len() >= 15,
+        "three games of at least five plies"
+    );
+    for s in &chunk.samples {
+        assert!(s.ownership.is_empty() && s.score.is_none());
+        assert!([-1.0, 0.0, 1.0].contains(&s.z));
+        assert!((s.policy.iter().sum::<f32>() - 1.0).abs() < 1e-4);
+    }
+    // Written again, it is a current chunk with the same samples.
+    let dir = common::tempdir();
+    let path = dir.path().join("chunk-000000.bin");
+    write_chunk(&path, &ttt_spec(), 0, &chunk.samples).unwrap();
+    let again = read_chunk(&path, &ttt_spec()).unwrap();
+    assert_eq!(again.header.format, rzero_selfplay::replay::CHUNK_FORMAT);
+    assert_eq!(again.samples, chunk.samples);
+}
+
+#[test]
 fn a_chunk_of_another_game_is_refused() {
     let dir = common::tempdir();
     let path = dir.path().join("chunk-000000.bin");
@@ -222,6 +249,10 @@ fn check_augmentation_against_rules<G: Game>(start: &G, plies: usize) {
         let mut sample = common::sample_of(&position, 0.5, 0);
         let chosen = sample.mask().iter().position(|&m| m).unwrap();
         sample.policy = one_hot(position.num_actions(), chosen);
+        // Go's ownership target, here the area of the board as it stands, turns with it.
+        if let Some(owners) = position.final_ownership() {
+            sample.ownership = owners;
+        }
         let mut window = ReplayWindow::new(ChunkSpec::of(start), 1);
         window.extend([sample]);
         for sym in &symmetries {
@@ -253,6 +284,10 @@ fn check_augmentation_against_rules<G: Game>(start: &G, plies: usize) {
                 "{} policy, seed {seed}",
                 G::NAME
             );
+            if let Some(owners) = image.final_ownership() {
+                let want: Vec<f32> = owners.iter().map(|&o| f32::from(o)).collect();
+                assert_eq!(batch.ownership, want, "{} ownership, seed {seed}", G::NAME);
+            }
         }
     }
 }

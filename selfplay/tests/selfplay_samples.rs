@@ -6,6 +6,7 @@ use rzero_engine::evaluators::UniformEvaluator;
 use rzero_engine::network::{EvalOptions, NetConfig, NetEvaluator, NetSize, Trainer};
 use rzero_engine::{Evaluator, Game, Player};
 use rzero_games::connect4::Connect4;
+use rzero_games::go::{Go, GoConfig};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::config::{SearchKind, SearchSection};
 use rzero_selfplay::play_games::{GameRecord, PlaySettings, play_games};
@@ -74,6 +75,9 @@ fn check<G: Game>(game: &G, records: &[GameRecord], all_recorded: bool) {
             assert_eq!(s.z, result(mover), "z of ply {}", s.ply);
             assert!((-1.0..=1.0).contains(&s.root_value));
             assert_eq!(s.planes_len(), game.shape().len());
+            if G::NAME != "go" {
+                assert!(s.ownership.is_empty() && s.score.is_none(), "no territory");
+            }
         }
         let pl: Vec<u32> = record.samples.iter().map(|s| s.ply).collect();
         assert!(pl.windows(2).all(|w| w[0] < w[1]), "plies in order");
@@ -84,6 +88,35 @@ fn check<G: Game>(game: &G, records: &[GameRecord], all_recorded: bool) {
         assert_eq!(recorded, plies);
     } else {
         assert!(recorded < plies, "cheap searches are not recorded");
+    }
+}
+
+#[test]
+fn go_samples_carry_the_final_owner_of_every_point_and_the_margin_for_the_mover() {
+    let game = Go::new(GoConfig {
+        size: 5,
+        komi: 7.5,
+        ..GoConfig::default()
+    });
+    let section = search_section(SearchKind::Puct, 1.0);
+    let records = play(&game, &section, vec![UniformEvaluator::new(); 2], 4);
+    check(&game, &records, true);
+    for record in &records {
+        for s in &record.samples {
+            assert_eq!(s.ownership.len(), 25);
+            assert!(s.ownership.iter().all(|o| (-1..=1).contains(o)));
+            // The mover's area minus the opponent's, with komi given (Black) or received.
+            let komi = if s.ply % 2 == 0 { -7.5 } else { 7.5 };
+            let area: i32 = s.ownership.iter().map(|&o| i32::from(o)).sum();
+            let score = s.score.expect("Go is scored");
+            assert_eq!(score, area as f32 + komi, "ply {}", s.ply);
+            assert_eq!(s.z, score.signum(), "the count decides the game");
+        }
+        let first = &record.samples[0];
+        let second = &record.samples[1];
+        assert_eq!(first.score.unwrap(), -second.score.unwrap());
+        let negated: Vec<i8> = second.ownership.iter().map(|&o| -o).collect();
+        assert_eq!(first.ownership, negated, "one board, two points of view");
     }
 }
 

@@ -37,6 +37,7 @@ pub fn batch_of<G: Game>(positions: &[G], values: &[f32], config: &NetConfig) ->
         policy: vec![0.0; positions.len() * a],
         value: values.to_vec(),
         mask: vec![false; positions.len() * a],
+        ..Batch::default()
     };
     let mut legal = Vec::new();
     for (i, pos) in positions.iter().enumerate() {

@@ -16,7 +16,7 @@ use burn::store::{ModuleSnapshot, SafetensorsStore};
 use burn::tensor::{Device, Tensor};
 use serde::{Deserialize, Serialize};
 
-use super::config::NetConfig;
+use super::config::{NetConfig, NetSize};
 use super::error::NetError;
 use super::model::Net;
 use super::train::{TrainConfig, Trainer};
@@ -254,6 +254,14 @@ pub fn check_architecture(found: &NetConfig, expected: &NetConfig) -> Result<(),
             "checkpoint has {} blocks x {} channels, config asks for {} x {}",
             f.blocks, f.channels, e.blocks, e.channels
         )
+    } else if (f.ownership, f.score) != (e.ownership, e.score) {
+        let heads = |s: &NetSize| match (s.ownership, s.score) {
+            (false, false) => "no auxiliary heads",
+            (true, false) => "an ownership head",
+            (false, true) => "a score head",
+            (true, true) => "ownership and score heads",
+        };
+        format!("checkpoint has {}, config asks for {}", heads(f), heads(e))
     } else if f != e {
         format!(
             "checkpoint has heads (policy {} ch, value {} ch, {} hidden), config asks for ({}, {}, {})",

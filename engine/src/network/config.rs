@@ -21,6 +21,21 @@ pub struct NetSize {
     /// Width of the value head's hidden linear layer.
     #[serde(default = "default_value_hidden")]
     pub value_hidden: usize,
+    /// KataGo's ownership head: each cell's final owner from the mover's view (a 1x1
+    /// convolution of the tower, then tanh), trained on the game's end. Games with territory
+    /// only (Go); a training target that search does not read.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub ownership: bool,
+    /// A score head: the final score margin for the mover, over the board's cells (a linear
+    /// layer on the value head's hidden units), trained on the game's end. Scored games only.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub score: bool,
+}
+
+/// Left out of the serialized form when off, so architectures from before the auxiliary heads
+/// read and hash as they did.
+fn is_false(on: &bool) -> bool {
+    !*on
 }
 
 fn default_policy_channels() -> usize {
@@ -45,7 +60,14 @@ impl NetSize {
             policy_channels: default_policy_channels(),
             value_channels: default_value_channels(),
             value_hidden: default_value_hidden(),
+            ownership: false,
+            score: false,
         }
+    }
+
+    /// Whether the network has a head beyond policy and value.
+    pub fn has_auxiliary_heads(&self) -> bool {
+        self.ownership || self.score
     }
 
     /// Default size for a game, by [`Game::NAME`], chosen to train and play at a useful speed on
@@ -110,8 +132,9 @@ impl NetConfig {
         }
     }
 
-    /// Multiply-adds times two (FLOPs) of one position's forward pass, counting the
-    /// convolutions and linear layers only.
+    /// Multiply-adds times two (FLOPs) of one position's forward pass as inference runs it,
+    /// counting the convolutions and linear layers only (not the auxiliary heads, which
+    /// inference skips).
     pub fn flops_per_position(&self) -> u64 {
         let cells = self.input.cells() as u64;
         let s = &self.size;

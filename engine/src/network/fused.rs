@@ -358,6 +358,7 @@ mod tests {
                 .collect(),
             value: (0..n).map(|i| (i % 3) as f32 - 1.0).collect(),
             mask: vec![true; n * actions],
+            ..Default::default()
         };
         for _ in 0..3 {
             trainer.step(&batch).expect("finite");

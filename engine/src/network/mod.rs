@@ -50,4 +50,7 @@ pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
 pub use fused::InferenceNet;
 pub use kernels::Isa;
 pub use model::Net;
-pub use train::{Batch, Losses, OptimizerKind, TrainConfig, Trainer, value_target};
+pub use train::{
+    Batch, DEFAULT_OWNERSHIP_WEIGHT, DEFAULT_SCORE_WEIGHT, Losses, OptimizerKind, TrainConfig,
+    Trainer, value_target,
+};

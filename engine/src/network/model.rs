@@ -1,4 +1,5 @@
-//! The trainable two-headed residual network (AlphaGo Zero layout) as a Burn module.
+//! The trainable two-headed residual network (AlphaGo Zero layout) as a Burn module, with
+//! KataGo's optional ownership and score heads as auxiliary training targets.
 //!
 //! Convolution weights are stored as `[out, in, k, k]` (the usual layout, so the saved file reads
 //! like any conv net's) and run as matrix products on channels-last rows ([`super::layers`]).
@@ -106,17 +107,26 @@ pub struct Net {
     pub value_fc: Linear,
     /// Value head output layer (one unit, then tanh).
     pub value_out: Linear,
+    /// Ownership head: a 1x1 convolution of the tower to one plane, then tanh.
+    pub ownership: Option<ConvBn>,
+    /// Score head: one linear unit on the value head's hidden layer.
+    pub score_out: Option<Linear>,
     /// The architecture this network was built for.
     #[module(skip)]
     pub config: NetConfig,
 }
 
-/// Outputs of a forward pass: policy logits `[N, A]` and values in [-1, 1] `[N, 1]`.
+/// Outputs of a forward pass: policy logits `[N, A]` and values in [-1, 1] `[N, 1]`, and the
+/// auxiliary heads' where the network has them.
 pub struct NetOutput {
     /// Unnormalised action scores.
     pub logits: Tensor<2>,
     /// Position values for the side to move.
     pub value: Tensor<2>,
+    /// Each cell's final owner for the side to move, in [-1, 1], `[N, cells]`.
+    pub ownership: Option<Tensor<2>>,
+    /// The final score margin for the side to move over the board's cells, `[N, 1]`.
+    pub score: Option<Tensor<2>>,
 }
 
 impl Net {
@@ -142,6 +152,8 @@ impl Net {
             value_conv: b.conv_bn(s.channels, s.value_channels, 1),
             value_fc: b.linear(s.value_channels * cells, s.value_hidden),
             value_out: b.linear(s.value_hidden, 1),
+            ownership: s.ownership.then(|| b.conv_bn(s.channels, 1, 1)),
+            score_out: s.score.then(|| b.linear(s.value_hidden, 1)),
             config: *config,
         };
         net.with_stable_ids()
@@ -161,11 +173,15 @@ impl Net {
             t.reshape([n, self.config.input.cells() * c])
         };
         let p = per_position(relu(self.policy_conv.forward(x.clone(), taps)));
+        let ownership =
+            (self.ownership.as_ref()).map(|o| per_position(o.forward(x.clone(), taps)).tanh());
         let v = per_position(relu(self.value_conv.forward(x, taps)));
         let v = relu(self.value_fc.forward(v));
         NetOutput {
             logits: self.policy_fc.forward(p),
+            score: self.score_out.as_ref().map(|s| s.forward(v.clone())),
             value: self.value_out.forward(v).tanh(),
+            ownership,
         }
     }
 

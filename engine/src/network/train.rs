@@ -1,7 +1,9 @@
 //! Training: the AlphaZero loss, an optimizer, one step at a time at the rate set from outside.
 //!
 //! Loss = `value_weight` x MSE(value, z) + cross-entropy(policy target, softmax over the legal
-//! moves), with L2 weight decay in the optimizer. Deterministic for a seed: the weights are drawn
+//! moves), with L2 weight decay in the optimizer; networks with the auxiliary heads add
+//! `ownership_weight` x the mean over cells of the binary cross-entropy of each cell's owner
+//! (KataGo's ownership loss) and `score_weight` x MSE(score / cells). Deterministic for a seed: the weights are drawn
 //! from it and the CPU kernels are sequential.
 
 use burn::module::Module;
@@ -32,6 +34,11 @@ pub enum OptimizerKind {
     },
 }
 
+/// [`TrainConfig::ownership_weight`]'s default.
+pub const DEFAULT_OWNERSHIP_WEIGHT: f64 = 1.5;
+/// [`TrainConfig::score_weight`]'s default.
+pub const DEFAULT_SCORE_WEIGHT: f64 = 0.5;
+
 /// Training hyper-parameters.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -44,6 +51,11 @@ pub struct TrainConfig {
     pub weight_decay: f64,
     /// Weight of the value MSE relative to the policy cross-entropy.
     pub value_weight: f64,
+    /// Weight of the ownership head's loss (KataGo: 1.5 over the board's area, on the sum over
+    /// cells, which is 1.5 on their mean).
+    pub ownership_weight: f64,
+    /// Weight of the score head's loss.
+    pub score_weight: f64,
     /// Clip the global gradient norm to this, if set.
     pub clip_grad_norm: Option<f32>,
 }
@@ -59,6 +71,8 @@ impl Default for TrainConfig {
             learning_rate: 2e-3,
             weight_decay: 1e-4,
             value_weight: 1.0,
+            ownership_weight: DEFAULT_OWNERSHIP_WEIGHT,
+            score_weight: DEFAULT_SCORE_WEIGHT,
             clip_grad_norm: None,
         }
     }
@@ -79,11 +93,15 @@ impl TrainConfig {
                 self.weight_decay
             ));
         }
-        if !(self.value_weight.is_finite() && self.value_weight >= 0.0) {
-            return Err(format!(
-                "value weight must be >= 0, got {}",
-                self.value_weight
-            ));
+        let weights = [
+            ("value", self.value_weight),
+            ("ownership", self.ownership_weight),
+            ("score", self.score_weight),
+        ];
+        for (name, weight) in weights {
+            if !(weight.is_finite() && weight >= 0.0) {
+                return Err(format!("{name} weight must be >= 0, got {weight}"));
+            }
         }
         Ok(())
     }
@@ -136,6 +154,12 @@ pub struct Batch {
     pub value: Vec<f32>,
     /// Legal moves, `N x A`.
     pub mask: Vec<bool>,
+    /// Ownership targets, `N x cells`, each in [-1, 1] for the side to move: what a network
+    /// with an ownership head trains on (empty otherwise).
+    pub ownership: Vec<f32>,
+    /// Score targets, `N`: the final margin for the side to move over the board's cells (empty
+    /// without a score head).
+    pub score: Vec<f32>,
 }
 
 impl Batch {
@@ -154,10 +178,18 @@ impl Batch {
     pub fn check(&self, config: &NetConfig) -> Result<(), NetError> {
         let n = self.len();
         let (len, a) = (config.input.len(), config.num_actions);
+        let s = &config.size;
+        let cells = config.input.cells();
         let fields = [
             ("inputs", self.inputs.len(), n * len),
             ("policy", self.policy.len(), n * a),
             ("mask", self.mask.len(), n * a),
+            (
+                "ownership",
+                self.ownership.len(),
+                usize::from(s.ownership) * n * cells,
+            ),
+            ("score", self.score.len(), usize::from(s.score) * n),
         ];
         if n == 0 {
             return Err(NetError("empty training batch".into()));
@@ -190,12 +222,30 @@ impl Batch {
 /// Losses of one step, averaged over the batch (before the step's update).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Losses {
-    /// `value_weight * value + policy`.
+    /// `value_weight * value + policy + ownership_weight * ownership + score_weight * score`.
     pub total: f32,
     /// Mean squared error of the value head.
     pub value: f32,
     /// Cross-entropy of the policy head against the targets.
     pub policy: f32,
+    /// The ownership head's binary cross-entropy, mean over cells (`None` without the head).
+    pub ownership: Option<f32>,
+    /// Mean squared error of the score head (`None` without the head).
+    pub score: Option<f32>,
+}
+
+/// Binary cross-entropy between predicted and target owners in [-1, 1] (read as the chance
+/// `(1 + x) / 2` that the side to move owns the cell), averaged over cells and positions.
+fn ownership_loss(predicted: Tensor<2>, target: Tensor<2>) -> Tensor<1> {
+    // Clamped so a saturated tanh does not give log(0).
+    let p = predicted
+        .add_scalar(1.0)
+        .mul_scalar(0.5)
+        .clamp(1e-6, 1.0 - 1e-6);
+    let t = target.add_scalar(1.0).mul_scalar(0.5);
+    let one_minus = |x: Tensor<2>| x.neg().add_scalar(1.0);
+    let ce = t.clone() * p.clone().log() + one_minus(t) * one_minus(p).log();
+    ce.mean().neg().reshape([1])
 }
 
 /// A network being trained, with its optimizer state and step count.
@@ -294,13 +344,36 @@ impl Trainer {
         let logp = log_softmax(out.logits.mask_fill(illegal, -1.0e9), 1);
         let policy = (target_p * logp).sum_dim(1).mean().neg();
         let value = (out.value.reshape([n]) - target_v).square().mean();
-        let total = value.clone().mul_scalar(self.config.value_weight) + policy.clone();
+        let zero = || Tensor::<1>::zeros([1], d);
+        let ownership = match out.ownership {
+            Some(predicted) => {
+                let cells = self.net.config.input.cells();
+                let target = TensorData::new(batch.ownership.clone(), [n, cells]);
+                ownership_loss(predicted, Tensor::from_data(target, d))
+            }
+            None => zero(),
+        };
+        let score = match out.score {
+            Some(predicted) => {
+                let target = Tensor::<1>::from_data(TensorData::new(batch.score.clone(), [n]), d);
+                (predicted.reshape([n]) - target).square().mean()
+            }
+            None => zero(),
+        };
+        let c = &self.config;
+        let total = value.clone().mul_scalar(c.value_weight)
+            + policy.clone()
+            + ownership.clone().mul_scalar(c.ownership_weight)
+            + score.clone().mul_scalar(c.score_weight);
         // One read back (each waits for the device).
-        let numbers = host_vec(Tensor::cat(vec![total.clone(), value, policy], 0).detach());
+        let parts = vec![total.clone(), value, policy, ownership, score];
+        let numbers = host_vec(Tensor::cat(parts, 0).detach());
         let losses = Losses {
             total: numbers[0],
             value: numbers[1],
             policy: numbers[2],
+            ownership: self.net.config.size.ownership.then_some(numbers[3]),
+            score: self.net.config.size.score.then_some(numbers[4]),
         };
         (total, losses)
     }

@@ -80,10 +80,14 @@ pub struct IterationMetrics {
     pub staleness_max: Option<u64>,
     /// Scaled-out runs: actor chunks skipped (damaged, another game's, or too stale).
     pub chunks_skipped: Option<u64>,
+    /// Mean ownership loss (networks with the ownership head).
+    pub loss_ownership: Option<f64>,
+    /// Mean score loss (networks with the score head).
+    pub loss_score: Option<f64>,
 }
 
 /// The CSV columns, in the struct's order (a test checks they match its fields).
-pub const COLUMNS: [&str; 32] = [
+pub const COLUMNS: [&str; 34] = [
     "iteration",
     "iteration_seconds",
     "selfplay_seconds",
@@ -116,6 +120,8 @@ pub const COLUMNS: [&str; 32] = [
     "staleness_mean",
     "staleness_max",
     "chunks_skipped",
+    "loss_ownership",
+    "loss_score",
 ];
 
 impl IterationMetrics {

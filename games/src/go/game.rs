@@ -4,7 +4,7 @@ use rand::Rng;
 use rzero_engine::{Action, Game, NotationError, Player, Shape, Status, Symmetry};
 
 use super::zobrist::WHITE_TO_MOVE;
-use super::{Go, GoConfig, GoInputs, encode, notation};
+use super::{Go, GoConfig, GoInputs, encode, notation, score};
 
 /// Rejection-sampling tries (with replacement) before `random_action` switches to sampling
 /// without replacement, which always finishes but first copies the empty points.
@@ -130,6 +130,17 @@ impl Game for Go {
             };
         }
         seen
+    }
+
+    /// Area ownership of the board as it stands, every stone alive (Tromp-Taylor).
+    fn final_ownership(&self) -> Option<Vec<i8>> {
+        let mut owners = vec![0; self.pass_action()];
+        score::owners(&self.board, &mut owners);
+        Some(owners)
+    }
+
+    fn final_score(&self) -> Option<f32> {
+        Some(self.score())
     }
 
     /// Komi drawn uniformly from `komi ± inputs.komi_spread` in steps of 0.5.

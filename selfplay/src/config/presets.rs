@@ -11,7 +11,9 @@
 //! - AdamW at 1e-3: forgiving with tiny networks and little tuning.
 //! - Every sample is trained on about 4 times (across symmetries) on average.
 
-use rzero_engine::network::{DeviceChoice, NetSize};
+use rzero_engine::network::{
+    DEFAULT_OWNERSHIP_WEIGHT, DEFAULT_SCORE_WEIGHT, DeviceChoice, NetSize,
+};
 use rzero_engine::search::defaults;
 
 use super::sections::*;
@@ -80,6 +82,8 @@ fn base(name: GameKind, size: usize) -> Config {
             train_ratio: 4.0,
             value_target_mix: 0.25,
             checkpoint_every: 5,
+            ownership_weight: DEFAULT_OWNERSHIP_WEIGHT,
+            score_weight: DEFAULT_SCORE_WEIGHT,
         },
         selfplay: SelfPlaySection {
             games_per_iteration: 100,

@@ -178,6 +178,20 @@ pub struct TrainingSection {
     pub value_target_mix: f64,
     /// Keep a checkpoint every this many iterations (the run resumes from the latest one).
     pub checkpoint_every: u64,
+    /// Weight of the ownership head's loss (`network.ownership`), >= 0.
+    #[serde(default = "default_ownership_weight")]
+    pub ownership_weight: f64,
+    /// Weight of the score head's loss (`network.score`), >= 0.
+    #[serde(default = "default_score_weight")]
+    pub score_weight: f64,
+}
+
+fn default_ownership_weight() -> f64 {
+    rzero_engine::network::DEFAULT_OWNERSHIP_WEIGHT
+}
+
+fn default_score_weight() -> f64 {
+    rzero_engine::network::DEFAULT_SCORE_WEIGHT
 }
 
 impl TrainingSection {

@@ -30,7 +30,7 @@ pub fn validate(c: &Config) -> Result<(), Invalid> {
     game(&c.game)?;
     run(&c.run)?;
     search(&c.search)?;
-    network(&c.network)?;
+    network(&c.network, c.game.name)?;
     replay(&c.replay)?;
     training(&c.training, &c.run)?;
     selfplay(&c.selfplay)?;
@@ -148,12 +148,21 @@ fn search(s: &SearchSection) -> Result<(), Invalid> {
     non_negative("search.virtual_loss", s.virtual_loss)
 }
 
-fn network(n: &NetSize) -> Result<(), Invalid> {
+fn network(n: &NetSize, game: GameKind) -> Result<(), Invalid> {
     at_least("network.blocks", n.blocks, 1)?;
     at_least("network.channels", n.channels, 1)?;
     at_least("network.policy_channels", n.policy_channels, 1)?;
     at_least("network.value_channels", n.value_channels, 1)?;
-    at_least("network.value_hidden", n.value_hidden, 1)
+    at_least("network.value_hidden", n.value_hidden, 1)?;
+    let go = game == GameKind::Go;
+    let needs_go = "needs a game with territory and a score (go)";
+    rule(
+        go || !n.ownership,
+        "network.ownership",
+        n.ownership,
+        needs_go,
+    )?;
+    rule(go || !n.score, "network.score", n.score, needs_go)
 }
 
 fn replay(r: &ReplaySection) -> Result<(), Invalid> {
@@ -182,6 +191,8 @@ fn training(t: &TrainingSection, run: &RunSection) -> Result<(), Invalid> {
     non_negative("training.weight_decay", t.weight_decay)?;
     positive("training.train_ratio", t.train_ratio)?;
     unit("training.value_target_mix", t.value_target_mix)?;
+    non_negative("training.ownership_weight", t.ownership_weight)?;
+    non_negative("training.score_weight", t.score_weight)?;
     at_least("training.checkpoint_every", t.checkpoint_every, 1)
 }
 

@@ -12,10 +12,12 @@ use rzero_engine::{Game, Shape, atomic};
 use serde::{Deserialize, Serialize};
 
 use super::Sample;
+use super::sample::SampleV1;
 use rzero_engine::hash::fnv1a64;
 
-/// Version of the chunk layout.
-pub const CHUNK_FORMAT: u32 = 1;
+/// Version of the chunk layout: 2 added each sample's ownership and score targets. Format 1
+/// chunks still read, without them.
+pub const CHUNK_FORMAT: u32 = 2;
 const MAGIC: &[u8; 8] = b"RZREPLAY";
 /// Headers are tiny; refuse to decode a length field that claims more.
 const MAX_HEADER: usize = 1 << 16;
@@ -44,7 +46,10 @@ impl ChunkSpec {
     }
 
     fn fits(&self, sample: &Sample) -> bool {
-        sample.planes_len() == self.shape.len() && sample.num_actions() == self.num_actions
+        let owners = sample.ownership.len();
+        sample.planes_len() == self.shape.len()
+            && sample.num_actions() == self.num_actions
+            && (owners == 0 || owners == self.shape.cells())
     }
 }
 
@@ -224,9 +229,9 @@ fn split(bytes: &[u8]) -> Result<(ChunkHeader, &[u8]), String> {
         return Err(format!("truncated header ({header_len} bytes announced)"));
     }
     let header: ChunkHeader = decode::<_, MAX_HEADER>(&rest[..header_len])?;
-    if header.format != CHUNK_FORMAT {
+    if !(1..=CHUNK_FORMAT).contains(&header.format) {
         return Err(format!(
-            "format {} (this build reads {CHUNK_FORMAT})",
+            "format {} (this build reads 1 to {CHUNK_FORMAT})",
             header.format
         ));
     }
@@ -245,7 +250,12 @@ fn decode_payload(header: &ChunkHeader, payload: &[u8]) -> Result<Vec<Sample>, S
     if fnv1a64(payload) != header.checksum {
         return Err("checksum mismatch (damaged file)".into());
     }
-    let samples: Vec<Sample> = decode::<_, MAX_PAYLOAD>(payload)?;
+    let samples: Vec<Sample> = if header.format == 1 {
+        let old: Vec<SampleV1> = decode::<_, MAX_PAYLOAD>(payload)?;
+        old.into_iter().map(Sample::from).collect()
+    } else {
+        decode::<_, MAX_PAYLOAD>(payload)?
+    };
     if samples.len() as u64 != header.samples {
         return Err(format!(
             "{} samples, header says {}",

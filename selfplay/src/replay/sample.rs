@@ -62,6 +62,40 @@ pub struct Sample {
     pub game_id: u64,
     /// Plies played before the position.
     pub ply: u32,
+    /// Each cell's final owner for the side to move (+1 its own, -1 the opponent's, 0
+    /// neither's), set at the game's end; empty for games without territory.
+    pub ownership: Vec<i8>,
+    /// The final score margin for the side to move, set at the game's end; `None` for games
+    /// not scored in points.
+    pub score: Option<f32>,
+}
+
+/// A sample as chunk format 1 stored it, before the ownership and score targets.
+#[derive(Deserialize)]
+pub(super) struct SampleV1 {
+    planes: Planes,
+    mask: Vec<u8>,
+    policy: Vec<f32>,
+    z: f32,
+    root_value: f32,
+    game_id: u64,
+    ply: u32,
+}
+
+impl From<SampleV1> for Sample {
+    fn from(s: SampleV1) -> Sample {
+        Sample {
+            planes: s.planes,
+            mask: s.mask,
+            policy: s.policy,
+            z: s.z,
+            root_value: s.root_value,
+            game_id: s.game_id,
+            ply: s.ply,
+            ownership: Vec::new(),
+            score: None,
+        }
+    }
 }
 
 impl Sample {
@@ -85,6 +119,8 @@ impl Sample {
             root_value,
             game_id,
             ply,
+            ownership: Vec::new(),
+            score: None,
         }
     }
 

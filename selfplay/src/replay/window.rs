@@ -33,6 +33,12 @@ pub struct Batch {
     pub z: Vec<f32>,
     /// Root values of the searches.
     pub root_values: Vec<f32>,
+    /// Each cell's final owner for the side to move, `size x cells` (0 for a sample without
+    /// the target).
+    pub ownership: Vec<f32>,
+    /// The final score margin for the side to move over the board's cells (0 for a sample
+    /// without the target).
+    pub score: Vec<f32>,
 }
 
 impl Batch {
@@ -115,6 +121,7 @@ impl ReplayWindow {
             return None;
         }
         let (p, a) = (self.spec.shape.len(), self.spec.num_actions);
+        let cells = self.spec.shape.cells();
         let mut batch = Batch {
             size,
             planes: vec![0.0; size * p],
@@ -122,9 +129,12 @@ impl ReplayWindow {
             policies: vec![0.0; size * a],
             z: Vec::with_capacity(size),
             root_values: Vec::with_capacity(size),
+            ownership: vec![0.0; size * cells],
+            score: Vec::with_capacity(size),
         };
         let mut planes = vec![0.0; p];
         let mut mask = vec![false; a];
+        let mut owners = vec![0.0; cells];
         for i in 0..size {
             let sample = &self.samples[rng.random_range(0..self.samples.len())];
             let (dp, dm, dpol) = (
@@ -132,10 +142,19 @@ impl ReplayWindow {
                 &mut batch.masks[i * a..(i + 1) * a],
                 &mut batch.policies[i * a..(i + 1) * a],
             );
+            let down = &mut batch.ownership[i * cells..(i + 1) * cells];
+            let has_owners = !sample.ownership.is_empty();
+            if has_owners {
+                let owner = sample.ownership.iter().map(|&o| f32::from(o));
+                owners.iter_mut().zip(owner).for_each(|(d, o)| *d = o);
+            }
             if symmetries.is_empty() {
                 sample.planes_into(dp);
                 sample.mask_into(dm);
                 dpol.copy_from_slice(&sample.policy);
+                if has_owners {
+                    down.copy_from_slice(&owners);
+                }
             } else {
                 let sym = &symmetries[rng.random_range(0..symmetries.len())];
                 sample.planes_into(&mut planes);
@@ -143,9 +162,15 @@ impl ReplayWindow {
                 sym.apply_planes(&planes, dp);
                 sym.apply_actions(&mask, dm);
                 sym.apply_actions(&sample.policy, dpol);
+                if has_owners {
+                    sym.apply_planes(&owners, down);
+                }
             }
             batch.z.push(sample.z);
             batch.root_values.push(sample.root_value);
+            batch
+                .score
+                .push(sample.score.map_or(0.0, |s| s / cells as f32));
         }
         Some(batch)
     }
