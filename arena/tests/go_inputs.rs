@@ -74,7 +74,7 @@ fn a_komi_aware_network_plays_any_komi_and_a_plain_one_warns() {
     let aware = args(&levers, "6.5");
     assert!(aware.status.success(), "{}", stderr(&aware));
     assert!(
-        stdout(&aware).contains("rzero (W) plays "),
+        stdout(&aware).contains("rzero (O) plays "),
         "{}",
         stdout(&aware)
     );
@@ -83,7 +83,7 @@ fn a_komi_aware_network_plays_any_komi_and_a_plain_one_warns() {
     let warned = args(&plain, "9");
     assert!(warned.status.success(), "{}", stderr(&warned));
     assert!(
-        stdout(&warned).contains("rzero (W) plays "),
+        stdout(&warned).contains("rzero (O) plays "),
         "{}",
         stdout(&warned)
     );

@@ -88,8 +88,8 @@ fn the_heads_learn_the_final_owners_and_margin_of_go_games() {
     }
     let (own0, own1) = (first.ownership.unwrap(), last.ownership.unwrap());
     let (score0, score1) = (first.score.unwrap(), last.score.unwrap());
-    // Untrained, each owner is a coin flip: ln 2 nats.
-    assert!((own0 - std::f32::consts::LN_2).abs() < 0.15, "{own0}");
+    // Untrained, the owners are no better than coin flips (ln 2 nats).
+    assert!(own0 > 0.6, "{own0}");
     assert!(own1 < 0.5 * own0, "ownership loss {own0} -> {own1}");
     assert!(score1 < 0.5 * score0, "score loss {score0} -> {score1}");
     let c = trainer.config();

@@ -155,10 +155,10 @@ pub struct Batch {
     /// Legal moves, `N x A`.
     pub mask: Vec<bool>,
     /// Ownership targets, `N x cells`, each in [-1, 1] for the side to move: what a network
-    /// with an ownership head trains on (empty otherwise).
+    /// with an ownership head trains on (not read otherwise).
     pub ownership: Vec<f32>,
-    /// Score targets, `N`: the final margin for the side to move over the board's cells (empty
-    /// without a score head).
+    /// Score targets, `N`: the final margin for the side to move over the board's cells (not
+    /// read without a score head).
     pub score: Vec<f32>,
 }
 
@@ -180,17 +180,18 @@ impl Batch {
         let (len, a) = (config.input.len(), config.num_actions);
         let s = &config.size;
         let cells = config.input.cells();
-        let fields = [
+        let mut fields = vec![
             ("inputs", self.inputs.len(), n * len),
             ("policy", self.policy.len(), n * a),
             ("mask", self.mask.len(), n * a),
-            (
-                "ownership",
-                self.ownership.len(),
-                usize::from(s.ownership) * n * cells,
-            ),
-            ("score", self.score.len(), usize::from(s.score) * n),
         ];
+        // Targets of heads the network lacks are not read.
+        if s.ownership {
+            fields.push(("ownership", self.ownership.len(), n * cells));
+        }
+        if s.score {
+            fields.push(("score", self.score.len(), n));
+        }
         if n == 0 {
             return Err(NetError("empty training batch".into()));
         }
