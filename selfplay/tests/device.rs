@@ -1,7 +1,9 @@
-//! `selfplay --device wgpu` (feature `wgpu`): a tic-tac-toe run trained on the GPU, its games'
-//! positions evaluated there, reaches the preset's result: its raw policy plays an optimal move
-//! in almost every reachable position, as the run measures on the GPU and as the final
-//! checkpoint, loaded on the CPU, measures there.
+//! `selfplay --device wgpu` (feature `wgpu`): a short tic-tac-toe run trained on the GPU, its
+//! games' positions evaluated there, learns as it does on the CPU, and its final checkpoint,
+//! loaded on the CPU, measures there what the run measured on the GPU. That the preset goes on
+//! to perfect play is the CPU tests' to show; that a training step on the GPU is the CPU's is
+//! `tests/network`'s. Lavapipe, the CPU's Vulkan device, trains the preset's 2x32 net at about
+//! a second a step on a 2-core machine, so the whole preset here took most of CI's time.
 #![cfg(feature = "wgpu")]
 
 mod common;
@@ -17,12 +19,14 @@ use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::Config;
 use rzero_selfplay::evaluate::optimal_share;
 
-/// The tic-tac-toe preset for 8 iterations (it plays perfectly from its 5th on the CPU),
-/// evaluated every 4.
-const CONFIG: &str = "[run]\niterations = 8\n[evaluation]\nevery = 4\n";
+/// The tic-tac-toe preset for 2 iterations of 100 games, its raw policy measured after each
+/// (and the fewest evaluation games). On the CPU, with seeds 1 to 5, its optimal share was 0.72
+/// to 0.75 after the first and 0.79 to 0.82 after the second.
+const CONFIG: &str = "[run]\niterations = 2\n[selfplay]\ngames_per_iteration = 100\n\
+                      [evaluation]\nevery = 1\ngames = 2\n";
 
 #[test]
-fn a_tictactoe_run_on_the_gpu_reaches_the_presets_result() {
+fn a_tictactoe_run_on_the_gpu_learns_and_its_checkpoint_reads_on_the_cpu() {
     let dir = common::tempdir();
     let root = dir.path().join("run");
     let file = common::write_file(dir.path(), "gpu.toml", CONFIG);
@@ -39,9 +43,16 @@ fn a_tictactoe_run_on_the_gpu_reaches_the_presets_result() {
     let config = Config::read(&run.config_path()).unwrap();
     assert_eq!(config.run.device, DeviceChoice::Wgpu);
     let records = metrics::read(&run.metrics_jsonl()).unwrap();
-    assert_eq!(records.len(), 8);
-    let measured = records.last().and_then(|r| r.solver_optimal_share);
-    assert!(measured.is_some_and(|s| s > 0.9), "{measured:?}");
+    let shares: Vec<f64> = records
+        .iter()
+        .filter_map(|r| r.solver_optimal_share)
+        .collect();
+    assert_eq!(shares.len(), 2, "{records:?}");
+    assert!(
+        shares[0] > 0.65 && shares[1] > shares[0] + 0.03,
+        "{shares:?}"
+    );
+    let measured = shares.last().copied();
     // The final checkpoint on the CPU: the same share, give or take the devices' rounding.
     let state = run.read_state().unwrap();
     let dir = run.checkpoints_dir().join(state.checkpoint.unwrap());
