@@ -22,16 +22,21 @@ use crate::shipped::{check_shipped_models, worst};
 /// sum in other orders.
 const TRAINED: f32 = 1e-3;
 
+/// Positions a forward pass on the device is compared on. Lavapipe, the device where there is no
+/// GPU, runs the kernels about 25 times slower than the CPU path, so fewer than the CPU tests'
+/// 300: a batch of 64 still covers every kernel, and the Go test below adds one of two chunks.
+const ON_DEVICE: usize = 64;
+
 /// The wgpu device.
 fn gpu() -> Device {
     DeviceChoice::Wgpu.open().unwrap_or_else(|e| panic!("{e}"))
 }
 
-/// `game`'s default architecture, a batch of 64 of its positions, and `n` positions' inputs.
-fn setup<G: Game>(game: &G, n: usize) -> (NetConfig, Batch, Vec<f32>) {
+/// `game`'s default architecture, a batch of `batch` of its positions, and `n` positions' inputs.
+fn setup<G: Game>(game: &G, batch: usize, n: usize) -> (NetConfig, Batch, Vec<f32>) {
     let config = NetConfig::default_for(game);
-    let positions = random_positions(game, 64, 1);
-    let values: Vec<f32> = (0..64).map(|i| ((i % 3) as f32 - 1.0) * 0.5).collect();
+    let positions = random_positions(game, batch, 1);
+    let values: Vec<f32> = (0..batch).map(|i| ((i % 3) as f32 - 1.0) * 0.5).collect();
     let batch = batch_of(&positions, &values, &config);
     let inputs = encode_all(&random_positions(game, n, 2), game.shape().len());
     (config, batch, inputs)
@@ -46,7 +51,7 @@ fn train(trainer: &mut Trainer, batch: &Batch, steps: usize) -> Vec<Losses> {
 /// outputs on `n` positions, for a net trained 3 steps on the CPU (so batch norm's running
 /// statistics are not the identity).
 fn forward_matches<G: Game>(game: G, n: usize) {
-    let (config, batch, inputs) = setup(&game, n);
+    let (config, batch, inputs) = setup(&game, 64, n);
     let mut trainer = Trainer::new(config, TrainConfig::default(), 7).unwrap();
     train(&mut trainer, &batch, 3);
     let net = trainer.net().valid();
@@ -69,25 +74,26 @@ fn forward_matches<G: Game>(game: G, n: usize) {
 
 #[test]
 fn the_shipped_models_play_on_the_gpu_as_on_the_cpu() {
-    check_shipped_models(&gpu());
+    check_shipped_models(&gpu(), ON_DEVICE);
 }
 
 #[test]
 fn nets_of_every_game_run_on_the_gpu_as_on_the_cpu() {
-    forward_matches(TicTacToe::default(), 300);
-    forward_matches(Connect4::default(), 300);
+    forward_matches(TicTacToe::default(), ON_DEVICE);
+    forward_matches(Connect4::default(), ON_DEVICE);
     // 600 9x9 positions are more than one product on a device takes (479 at 48 channels): the
     // batch goes through in two chunks.
     forward_matches(Go::default(), 600);
 }
 
-/// Five steps from the same seed on both devices: the same losses, then the same outputs. With
+/// Five steps from the same seed on both devices, on a batch of 16 (lavapipe trains Go's
+/// default net at seconds a step): the same losses, then the same outputs. With
 /// SGD at a small learning rate, since training amplifies the devices' rounding: AdamW's first
 /// steps move every weight by about the learning rate in the sign of its gradient, so a gradient
 /// that is zero but for rounding moves either way (Go's value loss 2.7% apart at the fifth
 /// step); SGD at 0.02 left Go's outputs 4% apart after five steps, at 0.002 1.4e-4.
 fn training_matches<G: Game>(game: G) {
-    let (config, batch, inputs) = setup(&game, 100);
+    let (config, batch, inputs) = setup(&game, 16, 100);
     let tc = TrainConfig {
         optimizer: OptimizerKind::Sgd {
             momentum: 0.9,
@@ -136,7 +142,7 @@ fn through(device: &Device, from: &std::path::Path, to: &std::path::Path) {
 #[test]
 fn checkpoints_move_between_the_devices_bit_for_bit() {
     let game = TicTacToe::default();
-    let (config, batch, inputs) = setup(&game, 50);
+    let (config, batch, inputs) = setup(&game, 64, 50);
     let scratch = Scratch::new("device-checkpoints");
     let path = |name: &str| scratch.join(name);
     let tc = TrainConfig::default();

@@ -29,11 +29,11 @@ fn model_dirs(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// Loads the model at `dir` for `G` (configured as its metadata says) on the CPU and on
 /// `device`, and compares the inference net on `device`, on one and two threads, with the
-/// unfolded network on the CPU on 300 positions.
-fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta, device: &Device) {
+/// unfolded network on the CPU on `n` positions.
+fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta, device: &Device, n: usize) {
     let game = G::new(serde_json::from_value(meta.game_config.clone()).unwrap());
     let (net, _) = checkpoint::load(dir, &game, &meta.net, &Device::flex()).unwrap();
-    let positions = random_positions(&game, 300, 5);
+    let positions = random_positions(&game, n, 5);
     let n = positions.len();
     let inputs = encode_all(&positions, game.shape().len());
     let (want_p, want_v) = net.predict(&inputs, n);
@@ -59,8 +59,8 @@ pub fn worst(got: &[f32], want: &[f32]) -> f32 {
         .fold(0.0f32, f32::max)
 }
 
-/// [`check`] on every model under `arena/models`.
-pub fn check_shipped_models(device: &Device) {
+/// [`check`] on every model under `arena/models`, on `n` positions each.
+pub fn check_shipped_models(device: &Device, n: usize) {
     let mut dirs = Vec::new();
     model_dirs(
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("arena/models"),
@@ -70,9 +70,9 @@ pub fn check_shipped_models(device: &Device) {
     for dir in &dirs {
         let meta = checkpoint::read_meta(dir).unwrap();
         match meta.game.as_str() {
-            "tictactoe" => check::<TicTacToe>(dir, &meta, device),
-            "connect4" => check::<Connect4>(dir, &meta, device),
-            "go" => check::<Go>(dir, &meta, device),
+            "tictactoe" => check::<TicTacToe>(dir, &meta, device, n),
+            "connect4" => check::<Connect4>(dir, &meta, device, n),
+            "go" => check::<Go>(dir, &meta, device, n),
             other => panic!("no test for a {other} model"),
         }
     }
@@ -80,5 +80,5 @@ pub fn check_shipped_models(device: &Device) {
 
 #[test]
 fn fast_inference_matches_the_plain_net_on_every_shipped_model() {
-    check_shipped_models(&Device::flex());
+    check_shipped_models(&Device::flex(), 300);
 }
