@@ -22,9 +22,9 @@ use crate::shipped::{check_shipped_models, worst};
 /// sum in other orders.
 const TRAINED: f32 = 1e-3;
 
-/// Positions a forward pass on the device is compared on. Lavapipe, the device where there is no
-/// GPU, runs the kernels about 25 times slower than the CPU path, so fewer than the CPU tests'
-/// 300: a batch of 64 still covers every kernel, and the Go test below adds one of two chunks.
+/// Positions a forward pass on the device is compared on: fewer than the CPU tests' 300, since
+/// lavapipe (the device where there is no GPU) runs the kernels about 25 times slower than the
+/// CPU path. A batch of 64 still runs every kernel; the Go case below keeps 600 for its chunks.
 const ON_DEVICE: usize = 64;
 
 /// The wgpu device.
@@ -91,7 +91,8 @@ fn nets_of_every_game_run_on_the_gpu_as_on_the_cpu() {
 /// SGD at a small learning rate, since training amplifies the devices' rounding: AdamW's first
 /// steps move every weight by about the learning rate in the sign of its gradient, so a gradient
 /// that is zero but for rounding moves either way (Go's value loss 2.7% apart at the fifth
-/// step); SGD at 0.02 left Go's outputs 4% apart after five steps, at 0.002 1.4e-4.
+/// step); SGD at 0.02 left Go's outputs 4% apart after five steps, at 0.002 1.4e-4 (on a batch
+/// of 64).
 fn training_matches<G: Game>(game: G) {
     let (config, batch, inputs) = setup(&game, 16, 100);
     let tc = TrainConfig {

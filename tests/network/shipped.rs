@@ -34,7 +34,6 @@ fn check<G: Game>(dir: &Path, meta: &checkpoint::CheckpointMeta, device: &Device
     let game = G::new(serde_json::from_value(meta.game_config.clone()).unwrap());
     let (net, _) = checkpoint::load(dir, &game, &meta.net, &Device::flex()).unwrap();
     let positions = random_positions(&game, n, 5);
-    let n = positions.len();
     let inputs = encode_all(&positions, game.shape().len());
     let (want_p, want_v) = net.predict(&inputs, n);
     let (net, _) = checkpoint::load(dir, &game, &meta.net, device).unwrap();
