@@ -5,8 +5,9 @@
 //! Arguments: `[COLOR] [INTERVAL] [KEY VALUE]...`, the interval in centiseconds (also as the
 //! pair `interval N`); `minmoves N` and `maxmoves N` bound the moves shown. `ownership`,
 //! `ownershipStdev`, `movesOwnership`, `pvVisits` and `rootInfo` are accepted and nothing is
-//! printed for them: the network has no ownership head. No score head either, so no
-//! `scoreLead`. `avoid` and `allow` are refused.
+//! printed for them: the search does not read the network's ownership and score heads (the
+//! go7-heads and go9 runs have them), so no ownership and no `scoreLead`. `avoid` and `allow`
+//! are refused.
 //!
 //! The response is `=` (with the id), then one line per interval with an `info` entry per move,
 //! best first: `info move D4 visits 10 winrate 5000 prior 1234 order 0 pv D4 C6` (Leela Zero:
@@ -67,7 +68,8 @@ pub struct Request {
     pub max_moves: usize,
 }
 
-/// Keys accepted with a boolean whose output this engine cannot give (no ownership head).
+/// Keys accepted with a boolean whose output this engine cannot give (the search reads no
+/// ownership head).
 const SILENT_KEYS: [&str; 5] = [
     "ownership",
     "ownershipstdev",

@@ -36,7 +36,11 @@ pub fn run(binary: &str, args: &[&str], input: &str) -> Output {
         .spawn()
         .unwrap_or_else(|e| panic!("{binary}: {e}"));
     let mut stdin = child.stdin.take().unwrap();
-    stdin.write_all(input.as_bytes()).unwrap();
+    // A binary that refuses its arguments exits without reading its input: the test then
+    // checks that answer, so a closed pipe here is not a failure.
+    if let Err(e) = stdin.write_all(input.as_bytes()) {
+        assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "{binary}: {e}");
+    }
     drop(stdin);
     child.wait_with_output().unwrap()
 }
