@@ -96,11 +96,12 @@ pub trait ArenaGame: Game {
     }
 
     /// The score as players count it (GTP `final_score`), dead stones taken off, and the
-    /// dead, alive and seki stones (GTP `final_status_list`), estimated by Monte Carlo
-    /// ownership seeded by `seed` (see `rzero_games::go::FinalStatus`); for games that are
-    /// scored that way.
-    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
-        let _ = seed;
+    /// dead, alive and seki stones (GTP `final_status_list`), for games that are scored that
+    /// way. The dead are judged from `ownership`, each cell's final owner for the first player
+    /// (a network's ownership head), or without it from Monte Carlo ownership seeded by `seed`
+    /// (see `rzero_games::go::FinalStatus`).
+    fn scored_end(&self, seed: u64, ownership: Option<Vec<f32>>) -> Option<ScoredEnd> {
+        let _ = (seed, ownership);
         None
     }
 
@@ -200,8 +201,11 @@ impl ArenaGame for Go {
         Some(score_text(self.score()))
     }
 
-    fn scored_end(&self, seed: u64) -> Option<ScoredEnd> {
-        let status = self.estimate_end(PLAYOUTS, seed);
+    fn scored_end(&self, seed: u64, ownership: Option<Vec<f32>>) -> Option<ScoredEnd> {
+        let status = match ownership {
+            Some(owners) if owners.len() == self.pass_action() => self.status_from(owners),
+            _ => self.estimate_end(PLAYOUTS, seed),
+        };
         let vertices = |actions: Vec<usize>| actions.into_iter().map(|a| self.action_name(a));
         Some(ScoredEnd {
             score: score_text(status.score),

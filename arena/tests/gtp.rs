@@ -237,7 +237,7 @@ fn gnugo_cleans_up_dead_stones_before_the_count() {
         assert_eq!(winner(&counts.rules), winner(gnugo), "{r:?}");
         let end = replay(&start, &r.moves);
         assert_eq!(end.rules_score().as_ref(), Some(&counts.rules));
-        if end.scored_end(0).unwrap().seki.is_empty() {
+        if end.scored_end(0, None).unwrap().seki.is_empty() {
             assert_eq!(counts.rules, gnugo, "{r:?}");
         }
     }

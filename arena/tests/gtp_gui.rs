@@ -9,6 +9,7 @@ mod support;
 
 use std::time::Duration;
 
+use rzero_arena::formats::sgf_read::read_go;
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig};
 use support::session::Session;
@@ -20,35 +21,56 @@ struct Info {
     visits: u64,
     /// The prior in [0, 1].
     prior: f64,
+    /// The score lead in points, where the engine has a score head.
+    lead: Option<f64>,
     order: usize,
     pv: Vec<String>,
+}
+
+/// One analysis line: its entries, and KataGo's ownership block where there is one.
+struct Line {
+    entries: Vec<Info>,
+    ownership: Option<Vec<f64>>,
 }
 
 /// Parses one analysis line against the grammar: `info move V visits N winrate W prior P
 /// order K pv V...` repeated (Leela Zero: W and P integers in 0..=10000), KataGo's with
 /// `utility U` after visits (floats in [-1, 1] and [0, 1], winrate = (utility + 1) / 2).
+/// With a score head `scoreLead S` follows the win rate (KataGo: `scoreMean S scoreLead S`);
+/// KataGo's line may end with `ownership` and a float in [-1, 1] per point.
 fn parse_line(line: &str, kata: bool) -> Vec<Info> {
+    let parsed = parse_full(line, kata);
+    assert!(parsed.ownership.is_none(), "{line:?}");
+    parsed.entries
+}
+
+fn parse_full(line: &str, kata: bool) -> Line {
     let mut entries = Vec::new();
     let words: Vec<&str> = line.split(' ').collect();
     assert!(!words.contains(&""), "doubled or trailing space: {line:?}");
-    let mut rest = &words[..];
+    let (words, ownership) = match words.iter().position(|&w| w == "ownership") {
+        Some(at) => {
+            assert!(kata, "ownership in Leela Zero's format: {line:?}");
+            let owners: Vec<f64> = words[at + 1..]
+                .iter()
+                .map(|w| w.parse().expect("float ownership"))
+                .collect();
+            assert!(owners.iter().all(|o| (-1.0..=1.0).contains(o)), "{line:?}");
+            (&words[..at], Some(owners))
+        }
+        None => (&words[..], None),
+    };
+    let mut rest = words;
     while !rest.is_empty() {
         let (info, tail) = parse_entry(rest, kata, line);
         entries.push(info);
         rest = tail;
     }
     assert!(!entries.is_empty(), "{line:?}");
-    entries
+    Line { entries, ownership }
 }
 
 fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [&'a str]) {
-    let keys: &[&str] = if kata {
-        &[
-            "info", "move", "visits", "utility", "winrate", "prior", "order", "pv",
-        ]
-    } else {
-        &["info", "move", "visits", "winrate", "prior", "order", "pv"]
-    };
     let value = |key: &str, at: usize| -> &str {
         assert_eq!(words.get(at).copied(), Some(key), "{line:?}");
         words
@@ -56,6 +78,7 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
             .copied()
             .unwrap_or_else(|| panic!("{key} without value: {line:?}"))
     };
+    assert_eq!(words[0], "info", "{line:?}");
     let mut at = 1;
     let vertex = value("move", at).to_string();
     at += 2;
@@ -66,8 +89,21 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
         at += 2;
         u
     });
-    let (winrate, prior) = (value("winrate", at), value("prior", at + 2));
-    at += 4;
+    let winrate = value("winrate", at);
+    at += 2;
+    let mut lead = None;
+    if kata && words.get(at) == Some(&"scoreMean") {
+        let mean: f64 = value("scoreMean", at).parse().expect("float scoreMean");
+        let l: f64 = value("scoreLead", at + 2).parse().expect("float scoreLead");
+        assert_eq!(mean, l, "{line:?}");
+        lead = Some(l);
+        at += 4;
+    } else if !kata && words.get(at) == Some(&"scoreLead") {
+        lead = Some(value("scoreLead", at).parse().expect("float scoreLead"));
+        at += 2;
+    }
+    let prior = value("prior", at);
+    at += 2;
     let (winrate, prior) = if kata {
         (
             winrate.parse().expect("float"),
@@ -89,7 +125,6 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
     }
     let order: usize = value("order", at).parse().expect("integer order");
     at += 2;
-    assert_eq!(words[0], keys[0]);
     assert_eq!(words.get(at).copied(), Some("pv"), "{line:?}");
     let end = words[at + 1..]
         .iter()
@@ -100,6 +135,7 @@ fn parse_entry<'a>(words: &'a [&'a str], kata: bool, line: &str) -> (Info, &'a [
         vertex,
         visits,
         prior,
+        lead,
         order,
         pv,
     };
@@ -404,4 +440,79 @@ fn resign_threshold_resigns_after_three_hopeless_moves() {
         let want = [false, false, resigns];
         assert_eq!(resigned, want, "{player}: {replies:?}");
     }
+}
+
+/// The shipped 9x9 network, which has KataGo's ownership and score heads.
+const GO9_HEADS: &str = concat!("az:", env!("CARGO_MANIFEST_DIR"), "/models/go9:sims=100000");
+
+/// A GNU Go record in `data/go/sgf`.
+fn sgf_record(name: &str) -> String {
+    format!("{}/../data/go/sgf/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn a_network_with_heads_reports_score_leads_and_ownership() {
+    let mut session = Session::start(&["--game", "go", "--player", GO9_HEADS]);
+    // GNU Go's game to its end but for White's closing pass, which ends the game: that pass's
+    // lead is the rules' count of the final board, W+32.5 (GNU Go's own `RE`, no stone dead).
+    let file = sgf_record("gnugo_9x9_even.sgf");
+    let record = read_go(&std::fs::read_to_string(&file).unwrap()).unwrap();
+    let last = record.stones.len();
+    assert_eq!(session.ask(&format!("loadsgf {file} {last}")), ["= "]);
+    session.send("kata-analyze w interval 5 ownership true minmoves 100");
+    assert_eq!(session.line(), "= ");
+    let line = parse_full(&session.line(), true);
+    let pass = line.entries.iter().find(|e| e.vertex == "pass").unwrap();
+    assert_eq!(pass.lead, Some(32.5), "{:?}", line.entries);
+    assert!(
+        line.entries
+            .iter()
+            .all(|e| e.lead.is_some_and(f64::is_finite))
+    );
+    // The ownership block, for White (to move) from the top left, reads the settled board as
+    // its area count does on nearly every point.
+    let owners = line.ownership.expect("ownership true");
+    let mut end = Go::try_new(GoConfig {
+        komi: 7.5,
+        ..GoConfig::with_size(9)
+    })
+    .unwrap();
+    for stone in &record.stones {
+        end.play(end.parse_action(&stone.vertex).unwrap());
+    }
+    let area = &end.final_ownership().unwrap();
+    let white_view = (0..9)
+        .rev()
+        .flat_map(|row| (0..9).map(move |col| -area[row * 9 + col]));
+    let agree = owners
+        .iter()
+        .zip(white_view)
+        .filter(|&(&o, a)| o * f64::from(a) > 0.0)
+        .count();
+    assert!(agree >= 72, "{agree} of 81 points: {owners:?}");
+    session.send("name");
+    session.response();
+    assert_eq!(session.response(), ["= rzero"]);
+    // Leela Zero's format has the lead, never the ownership block.
+    assert_eq!(session.ask("clear_board"), ["= "]);
+    session.send("lz-analyze 5 ownership true");
+    assert_eq!(session.line(), "= ");
+    let entries = parse_line(&session.line(), false);
+    assert!(entries.iter().all(|e| e.lead.is_some()), "{entries:?}");
+    session.send("name");
+    session.response();
+    assert_eq!(session.response(), ["= rzero"]);
+    // Dead stones judged by the ownership head: none on GNU Go's settled board, so
+    // `final_score` is GNU Go's.
+    let mut judged = Session::start(&[
+        "--game",
+        "go",
+        "--player",
+        GO9_HEADS,
+        "--dead-stones",
+        "ownership",
+    ]);
+    assert_eq!(judged.ask(&format!("loadsgf {file}")), ["= "]);
+    assert_eq!(judged.ask("final_score"), ["= W+32.5"]);
+    assert_eq!(judged.ask("final_status_list dead"), ["= "]);
 }

@@ -4,7 +4,7 @@
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use crate::evaluator::Evaluator;
+use crate::evaluator::{Evaluator, Heads};
 use crate::evaluators::RolloutEvaluator;
 use crate::game::{Action, Game};
 use crate::minimax::{Minimax, MinimaxError};
@@ -76,6 +76,13 @@ pub trait Bot<G: Game>: Send {
         go_on: &mut dyn FnMut(&Search<G>) -> bool,
     ) -> Option<Result<Decision, BotError>> {
         let _ = (game, go_on);
+        None
+    }
+
+    /// Its network's auxiliary heads on each of `positions` (see [`Evaluator::heads`]); `None`
+    /// for a bot without them.
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let _ = positions;
         None
     }
 }
@@ -215,6 +222,10 @@ impl<G: Game, E: Evaluator<G> + Send> Bot<G> for MctsBot<G, E> {
         go_on: &mut dyn FnMut(&Search<G>) -> bool,
     ) -> Option<Result<Decision, BotError>> {
         Some(self.search_and_choose(game, go_on))
+    }
+
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        self.evaluator.heads(positions)
     }
 }
 

@@ -12,4 +12,23 @@ pub trait Evaluator<G: Game> {
     /// summing to 1 over the legal ones) and a value in [-1, 1] for the side to move into
     /// `values[i]`.
     fn evaluate(&mut self, positions: &[G], priors: &mut [f32], values: &mut [f32]);
+
+    /// What KataGo's auxiliary heads predict for each of `positions` (finished ones included):
+    /// `None`, the default, for an evaluator without them. Off the search's hot path: GTP's
+    /// analysis and `final_status_list` ask for it, a few positions at a time.
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let _ = positions;
+        None
+    }
+}
+
+/// A network's auxiliary predictions for one position, for the side to move.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Heads {
+    /// Each cell's final owner in [-1, 1] (1: the side to move), in the encoding's cell order
+    /// (Go: action order); `None` without an ownership head.
+    pub ownership: Option<Vec<f32>>,
+    /// The final score margin in points (Go: area difference with komi), `None` without a score
+    /// head.
+    pub score: Option<f32>,
 }

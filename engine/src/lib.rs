@@ -37,6 +37,6 @@ pub mod symmetry;
 pub mod td;
 pub mod zobrist;
 
-pub use evaluator::Evaluator;
+pub use evaluator::{Evaluator, Heads};
 pub use game::{Action, Game, NotationError, Player, Shape, Status, legal_mask, parse_legal};
 pub use symmetry::Symmetry;

@@ -12,7 +12,7 @@ use std::time::Duration;
 use clap::{Parser, ValueEnum};
 use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
-use rzero_arena::gtp::server::{ServeOptions, serve};
+use rzero_arena::gtp::server::{DeadStones, ServeOptions, serve};
 use rzero_arena::models::{default_player, strongest};
 use rzero_arena::players::build;
 use rzero_arena::players::network::resolve_checkpoint;
@@ -56,6 +56,11 @@ struct Cli {
     /// Under --gtp, search on the opponent's time (until its move arrives).
     #[arg(long, requires = "gtp")]
     ponder: bool,
+    /// Under --gtp, how final_score and final_status_list judge dead stones: by random playouts,
+    /// or by the player's ownership head where its network has one (see docs/arena.md for how
+    /// each agrees with GNU Go).
+    #[arg(long, value_enum, default_value_t, requires = "gtp")]
+    dead_stones: DeadStones,
     /// Base seed of the engine's games.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -70,6 +75,7 @@ struct Play {
     opponent: String,
     gtp: bool,
     ponder: bool,
+    dead_stones: DeadStones,
     human: Player,
     seed: u64,
     device: Device,
@@ -87,6 +93,7 @@ impl GameTask for Play {
             let options = ServeOptions {
                 seed: self.seed,
                 ponder: self.ponder,
+                dead_stones: self.dead_stones,
             };
             serve(start, engine, options, input, stdout.lock())
         } else {
@@ -125,6 +132,7 @@ fn run(cli: Cli) -> Result<(), String> {
         opponent,
         gtp: cli.gtp,
         ponder: cli.ponder,
+        dead_stones: cli.dead_stones,
         human,
         seed: cli.seed,
         device: open_device(cli.device)?,

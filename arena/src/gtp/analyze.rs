@@ -3,11 +3,9 @@
 //! `genmove_analyze` (Leela Zero's format).
 //!
 //! Arguments: `[COLOR] [INTERVAL] [KEY VALUE]...`, the interval in centiseconds (also as the
-//! pair `interval N`); `minmoves N` and `maxmoves N` bound the moves shown. `ownership`,
-//! `ownershipStdev`, `movesOwnership`, `pvVisits` and `rootInfo` are accepted and nothing is
-//! printed for them: the search does not read the network's ownership and score heads (the
-//! go7-heads and go9 runs have them), so no ownership and no `scoreLead`. `avoid` and `allow`
-//! are refused.
+//! pair `interval N`); `minmoves N` and `maxmoves N` bound the moves shown; `ownership true`
+//! adds KataGo's ownership block to each line. `ownershipStdev`, `movesOwnership`, `pvVisits`
+//! and `rootInfo` are accepted and nothing is printed for them. `avoid` and `allow` are refused.
 //!
 //! The response is `=` (with the id), then one line per interval with an `info` entry per move,
 //! best first: `info move D4 visits 10 winrate 5000 prior 1234 order 0 pv D4 C6` (Leela Zero:
@@ -16,13 +14,22 @@
 //! for the side to move. The analysis runs until the next command line arrives; an empty line
 //! ends the response. The `genmove` forms search the move's budget instead and end with
 //! `play VERTEX`.
+//!
+//! With a network that has KataGo's auxiliary heads ([`HeadView`]), each entry also has
+//! `scoreLead S` after the win rate (KataGo's lines `scoreMean S scoreLead S`): the side to
+//! move's expected margin in points after that move, as the score head predicts it for the
+//! position the move leads to (the exact count where the move ends the game). KataGo averages
+//! its heads over the move's subtree; here each move's is the network's own estimate, read once
+//! when the analysis starts. `ownership true` appends `ownership` and one float in [-1, 1] per
+//! point for the side to move, row by row from the top left (A9 first on 9x9), from the
+//! ownership head on the analysed position.
 
 use std::fmt::Write as _;
 use std::io::{self, Write};
 use std::time::{Duration, Instant};
 
 use rzero_engine::search::{MoveStats, Search};
-use rzero_engine::{Game, Player};
+use rzero_engine::{Game, Heads, Player};
 
 use super::protocol::{parse_color, response};
 
@@ -66,17 +73,13 @@ pub struct Request {
     pub min_moves: usize,
     /// Moves shown at most.
     pub max_moves: usize,
+    /// Whether each line ends with the ownership block (KataGo's `ownership true`).
+    pub ownership: bool,
 }
 
-/// Keys accepted with a boolean whose output this engine cannot give (the search reads no
-/// ownership head).
-const SILENT_KEYS: [&str; 5] = [
-    "ownership",
-    "ownershipstdev",
-    "movesownership",
-    "pvvisits",
-    "rootinfo",
-];
+/// Keys accepted with a boolean whose output this engine does not give (it has no ownership
+/// spread and reports no per-move ownership).
+const SILENT_KEYS: [&str; 4] = ["ownershipstdev", "movesownership", "pvvisits", "rootinfo"];
 
 impl Request {
     /// The request `name` and `args` make; `None` when `name` is no analysis command.
@@ -95,6 +98,7 @@ impl Request {
             interval: DEFAULT_INTERVAL,
             min_moves: 0,
             max_moves: usize::MAX,
+            ownership: false,
         };
         Some(request.read_args(args).map(|()| request))
     }
@@ -124,10 +128,9 @@ impl Request {
                 "minmoves" => self.min_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
                 "maxmoves" => self.max_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
                 "avoid" | "allow" => return Err(format!("{key} is not supported")),
+                "ownership" => self.ownership = boolean(value)?,
                 k if SILENT_KEYS.contains(&k) => {
-                    if !["true", "false"].contains(&value.to_ascii_lowercase().as_str()) {
-                        return Err("syntax error".into());
-                    }
+                    boolean(value)?;
                 }
                 _ => return Err("syntax error".into()),
             }
@@ -136,8 +139,9 @@ impl Request {
         Ok(())
     }
 
-    /// One output line: an `info` entry for each move shown; empty when none is.
-    pub fn info_line<G: Game>(&self, game: &G, moves: &[MoveStats]) -> String {
+    /// One output line: an `info` entry for each move shown, then the ownership block where
+    /// asked for and known; empty when no move is shown.
+    pub fn info_line<G: Game>(&self, game: &G, moves: &[MoveStats], heads: &HeadView) -> String {
         let visited = moves.iter().take_while(|m| m.visits > 0).count();
         let shown = visited.max(self.min_moves).min(self.max_moves);
         let mut line = String::new();
@@ -148,20 +152,29 @@ impl Request {
                 line.push(' ');
             }
             let vertex = game.action_name(m.action);
+            let lead = heads.leads.get(m.action).copied().flatten();
             let _ = match self.dialect {
                 Dialect::Leela => write!(
                     line,
-                    "info move {vertex} visits {} winrate {} prior {} order {order} pv",
+                    "info move {vertex} visits {} winrate {}",
                     m.visits,
-                    per_10000(winrate),
-                    per_10000(prior)
+                    per_10000(winrate)
                 ),
                 Dialect::Kata => write!(
                     line,
-                    "info move {vertex} visits {} utility {:.6} winrate {winrate:.6} prior \
-                     {prior:.6} order {order} pv",
+                    "info move {vertex} visits {} utility {:.6} winrate {winrate:.6}",
                     m.visits, m.q
                 ),
+            };
+            if let Some(lead) = lead {
+                let _ = match self.dialect {
+                    Dialect::Leela => write!(line, " scoreLead {lead:.2}"),
+                    Dialect::Kata => write!(line, " scoreMean {lead:.6} scoreLead {lead:.6}"),
+                };
+            }
+            let _ = match self.dialect {
+                Dialect::Leela => write!(line, " prior {} order {order} pv", per_10000(prior)),
+                Dialect::Kata => write!(line, " prior {prior:.6} order {order} pv"),
             };
             let mut position = game.clone();
             for &action in &m.pv {
@@ -169,7 +182,74 @@ impl Request {
                 position.play(action);
             }
         }
+        if let (true, Dialect::Kata, Some(owners)) =
+            (self.ownership, self.dialect, &heads.ownership)
+            && !line.is_empty()
+        {
+            line.push_str(" ownership");
+            for owner in owners {
+                let _ = write!(line, " {owner:.6}");
+            }
+        }
         line
+    }
+}
+
+/// `true` or `false`, in any case.
+fn boolean(value: &str) -> Result<bool, String> {
+    match value.to_ascii_lowercase().as_str() {
+        "true" => Ok(true),
+        "false" => Ok(false),
+        _ => Err("syntax error".into()),
+    }
+}
+
+/// What a network's auxiliary heads say about an analysed position, read once when the analysis
+/// starts (empty for a player without them).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HeadView {
+    /// Each point's final owner for the side to move, row by row from the top left (GTP's
+    /// top row first), where the player has an ownership head.
+    pub ownership: Option<Vec<f32>>,
+    /// Per action, the side to move's expected margin in points after it; `None` where unknown.
+    pub leads: Vec<Option<f32>>,
+}
+
+impl HeadView {
+    /// The view of `game` from `heads`: those of `game` itself first, then one per action of
+    /// `moves` (the position after it, whose side to move is the opponent). The ownership head's
+    /// cells are row by row from the bottom, as Go's actions are.
+    pub fn new<G: Game>(game: &G, moves: &[rzero_engine::Action], heads: &[Heads]) -> HeadView {
+        let Some((root, after)) = heads.split_first() else {
+            return HeadView::default();
+        };
+        let mut leads = vec![None; game.num_actions()];
+        for (&action, h) in moves.iter().zip(after) {
+            let mut next = game.clone();
+            next.play(action);
+            let exact = next
+                .status()
+                .is_over()
+                .then(|| next.final_score())
+                .flatten();
+            let mover = if game.to_move() == Player::First {
+                1.0
+            } else {
+                -1.0
+            };
+            leads[action] = exact.map(|s| mover * s).or(h.score.map(|s| -s));
+        }
+        let rows = game.shape().height;
+        let ownership = root.ownership.as_ref().map(|owners| {
+            let width = owners.len() / rows.max(1);
+            owners
+                .chunks(width.max(1))
+                .rev()
+                .flatten()
+                .copied()
+                .collect()
+        });
+        HeadView { ownership, leads }
     }
 }
 
@@ -187,18 +267,21 @@ pub struct Stream<'a, W: Write> {
     out: &'a mut W,
     id: Option<String>,
     request: &'a Request,
+    heads: HeadView,
     started: bool,
     last: Instant,
     error: Option<io::Error>,
 }
 
 impl<'a, W: Write> Stream<'a, W> {
-    /// A response to the command with `id`, nothing written yet.
-    pub fn new(out: &'a mut W, id: Option<&str>, request: &'a Request) -> Self {
+    /// A response to the command with `id`, nothing written yet, showing `heads` with the
+    /// search's moves.
+    pub fn new(out: &'a mut W, id: Option<&str>, request: &'a Request, heads: HeadView) -> Self {
         Stream {
             out,
             id: id.map(str::to_string),
             request,
+            heads,
             started: false,
             last: Instant::now(),
             error: None,
@@ -211,7 +294,9 @@ impl<'a, W: Write> Stream<'a, W> {
             return;
         }
         self.last = Instant::now();
-        let line = self.request.info_line(search.root(), &search.analysis());
+        let line = self
+            .request
+            .info_line(search.root(), &search.analysis(), &self.heads);
         if !line.is_empty() {
             self.write_line(&line);
         }

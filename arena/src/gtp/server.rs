@@ -13,7 +13,7 @@ use std::time::Duration;
 use rzero_engine::search::Search;
 use rzero_engine::{Action, Player};
 
-use super::analyze::{ANALYZE_COMMANDS, MAX_ANALYSIS_NODES, Request, Stream};
+use super::analyze::{ANALYZE_COMMANDS, HeadView, MAX_ANALYSIS_NODES, Request, Stream};
 use super::handicap;
 use super::input::Input;
 use super::protocol::{Command, color_name, parse_color, parse_command, response};
@@ -117,6 +117,18 @@ pub struct ServeOptions {
     /// in the position the opponent faces until the next command arrives, and the tree is kept
     /// for the next `genmove` where the opponent's move is in it.
     pub ponder: bool,
+    /// How `final_score` and `final_status_list` find the dead stones.
+    pub dead_stones: DeadStones,
+}
+
+/// Where the owners that judge dead stones come from (GTP `final_score`, `final_status_list`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
+pub enum DeadStones {
+    /// Monte Carlo playouts from the position (`rzero_games::go::FinalStatus`).
+    #[default]
+    Playouts,
+    /// The player's ownership head, where its network has one (playouts otherwise).
+    Ownership,
 }
 
 /// The game being played and the player answering `genmove`.
@@ -407,7 +419,11 @@ impl<G: ArenaGame> Server<G> {
                 return out.flush();
             }
         };
-        let mut stream = Stream::new(out, id, &request);
+        let heads = match self.analysed(request.player) {
+            Ok(game) => self.head_view(&game),
+            Err(_) => HeadView::default(),
+        };
+        let mut stream = Stream::new(out, id, &request, heads);
         if request.genmove {
             let color = request.player.map(color_name);
             let mut watch = |search: &Search<G>| {
@@ -430,6 +446,22 @@ impl<G: ArenaGame> Server<G> {
         match searched {
             Ok(()) => stream.finish(None),
             Err(message) => stream.fail(&message),
+        }
+    }
+
+    /// What the player's auxiliary heads say about `game` and each legal move in it.
+    fn head_view(&mut self, game: &G) -> HeadView {
+        let mut moves = Vec::new();
+        game.legal_actions(&mut moves);
+        let after = moves.iter().map(|&action| {
+            let mut next = game.clone();
+            next.play(action);
+            next
+        });
+        let positions: Vec<G> = std::iter::once(game.clone()).chain(after).collect();
+        match self.engine.heads(&positions) {
+            Some(heads) => HeadView::new(game, &moves, &heads),
+            None => HeadView::default(),
         }
     }
 
@@ -592,8 +624,8 @@ impl<G: ArenaGame> Server<G> {
 
     /// `printsgf [FILE]`: the game so far as SGF, as the response or into `FILE` (written whole
     /// or not at all).
-    fn printsgf(&self, file: Option<&str>) -> Answer {
-        let game = self.current();
+    fn printsgf(&mut self, file: Option<&str>) -> Answer {
+        let game = self.current().clone();
         let moves: Vec<String> = (self.positions.iter().zip(&self.moves))
             .map(|(position, &(action, _))| position.action_name(action))
             .collect();
@@ -649,15 +681,33 @@ impl<G: ArenaGame> Server<G> {
         Ok(String::new())
     }
 
-    /// The position's score and stone statuses as players count them (Monte Carlo ownership,
-    /// seeded by the server's seed, so asking again gives the same answer).
-    fn scored_end(&self) -> Result<ScoredEnd, String> {
-        let scored = self.current().scored_end(self.options.seed);
+    /// The position's score and stone statuses as players count them: the dead judged by Monte
+    /// Carlo ownership seeded by the server's seed, or by the player's ownership head under
+    /// [`DeadStones::Ownership`] (asking again gives the same answer either way).
+    fn scored_end(&mut self) -> Result<ScoredEnd, String> {
+        let game = self.current().clone();
+        let scored = game.scored_end(self.options.seed, self.first_player_owners(&game));
         scored.ok_or_else(|| "unknown command".into())
     }
 
+    /// The player's ownership head on `game`, each cell's owner for the first player, where
+    /// the server judges dead stones by it.
+    fn first_player_owners(&mut self, game: &G) -> Option<Vec<f32>> {
+        if self.options.dead_stones != DeadStones::Ownership {
+            return None;
+        }
+        let heads = self.engine.heads(std::slice::from_ref(game))?;
+        let owners = heads.into_iter().next()?.ownership?;
+        let sign = if game.to_move() == Player::First {
+            1.0
+        } else {
+            -1.0
+        };
+        Some(owners.into_iter().map(|o| sign * o).collect())
+    }
+
     /// `final_status_list dead|alive|seki`: the stones of that status, on one line.
-    fn final_status_list(&self, status: Option<&str>) -> Answer {
+    fn final_status_list(&mut self, status: Option<&str>) -> Answer {
         let scored = self.scored_end()?;
         let stones = match status.map(str::to_ascii_lowercase).as_deref() {
             Some("dead") => scored.dead,

@@ -228,7 +228,7 @@ fn counts<G: ArenaGame>(
 ) -> Option<Counts> {
     Some(Counts {
         rules: end.rules_score()?,
-        estimate: end.scored_end(seed)?.score,
+        estimate: end.scored_end(seed, None)?.score,
         engine,
         cleanup,
     })

@@ -11,7 +11,7 @@ use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};
 use rzero_engine::run::RunDir;
 use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
-use rzero_engine::{Action, Game};
+use rzero_engine::{Action, Game, Heads};
 
 use super::error::PlayerError;
 use crate::games::ArenaGame;
@@ -190,6 +190,14 @@ impl<G: Game> Bot<G> for ForNetwork<G> {
         self.bot
             .choose_watched(&game.for_network(&self.trained), go_on)
     }
+
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let seen: Vec<G> = positions
+            .iter()
+            .map(|p| p.for_network(&self.trained))
+            .collect();
+        self.bot.heads(&seen)
+    }
 }
 
 /// The policy head's most likely move, no search.
@@ -234,5 +242,9 @@ impl<G: Game> Bot<G> for PolicyBot<G> {
             top,
             pv: vec![action],
         })
+    }
+
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        self.evaluator.heads(positions)
     }
 }

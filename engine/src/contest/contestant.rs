@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use crate::bot::{Bot, BotError, Decision};
+use crate::evaluator::Heads;
 use crate::game::{Action, Game};
 use crate::search::Search;
 
@@ -90,6 +91,12 @@ pub trait Contestant<G: Game> {
         let _ = (game, go_on);
         None
     }
+    /// Its network's auxiliary heads on each of `positions` ([`Bot::heads`]); `None` for a
+    /// player without them.
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let _ = positions;
+        None
+    }
 }
 
 /// A [`Bot`] at the board as it is: it never resigns, a bot error is a crash, a new game or a
@@ -128,5 +135,9 @@ impl<G: Game> Contestant<G> for BotSeat<'_, G> {
     ) -> Option<Result<Turn, Failure>> {
         let chosen = self.0.choose_watched(game, go_on)?;
         Some(chosen.map(Turn::Play).map_err(Failure::from))
+    }
+
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        self.0.heads(positions)
     }
 }

@@ -58,6 +58,18 @@ pub struct HostNet {
     pub value_fc: HostLinear,
     /// Value head output layer.
     pub value_out: HostLinear,
+    /// Ownership head 1x1 convolution, where the net has one (run by [`super::fused`]'s tensor
+    /// program only: the search never asks for it).
+    pub ownership: Option<HostConv>,
+    /// Score head output layer, where the net has one (likewise).
+    pub score_out: Option<HostLinear>,
+}
+
+impl HostNet {
+    /// Whether it has an auxiliary head (ownership or score).
+    pub fn has_heads(&self) -> bool {
+        self.ownership.is_some() || self.score_out.is_some()
+    }
 }
 
 /// A `[k, cols]` weight matrix (columns padded to whole vectors) and its bias.

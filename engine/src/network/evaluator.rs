@@ -3,7 +3,7 @@
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use crate::evaluator::Evaluator;
+use crate::evaluator::{Evaluator, Heads};
 use crate::game::{Action, Game};
 use crate::symmetry::Symmetry;
 
@@ -229,6 +229,17 @@ impl<G: Game> Evaluator<G> for NetEvaluator<G> {
                 cache.insert(first.key, out, value);
             }
         }
+    }
+
+    /// The network's ownership and score heads on each position as it stands (no symmetry,
+    /// no cache: analysis asks for a few positions at a time).
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let len = self.scratch.len();
+        self.input.resize(positions.len() * len, 0.0);
+        for (pos, dst) in positions.iter().zip(self.input.chunks_exact_mut(len)) {
+            pos.encode(dst);
+        }
+        self.net.heads(&self.input, positions.len())
     }
 }
 

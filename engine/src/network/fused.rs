@@ -4,7 +4,9 @@
 //! convolution's weights and a bias: one pass over the activations per layer instead of two,
 //! and never an autodiff graph. On the CPU the folded weights are packed for the hand-written
 //! kernels of [`super::cpu`]; on any other device (wgpu, CUDA, ROCm) they run as a plain Burn
-//! tensor program on the device the weights live on, a batch at a time.
+//! tensor program on the device the weights live on, a batch at a time. KataGo's auxiliary
+//! heads, which only analysis asks for, always run as that tensor program (on the CPU through
+//! Burn's `flex` backend), so the packed kernels stay the search's two heads.
 
 use std::sync::Arc;
 
@@ -19,6 +21,7 @@ use super::device::is_cpu;
 use super::kernels::Isa;
 use super::layers::{Taps, host_vec, input_rows, weight_matrix};
 use super::model::{ConvBn, Net};
+use crate::evaluator::Heads;
 
 /// The network in inference form (eval-mode batch norm folded in). Cheap to clone: the weights
 /// are shared.
@@ -27,6 +30,8 @@ pub struct InferenceNet {
     config: NetConfig,
     device: Device,
     engine: Engine,
+    /// The tensor program that runs the auxiliary heads, where the net has any.
+    heads: Option<Arc<TensorNet>>,
 }
 
 /// How the folded network runs.
@@ -52,10 +57,13 @@ impl InferenceNet {
     /// Folds `net` into a tensor program on `device`, whatever the device (the form every
     /// non-CPU device runs; on the CPU, a baseline for the kernels).
     pub fn tensor_program(net: &Net, device: &Device) -> InferenceNet {
+        let host = folded(net);
+        let program = Arc::new(TensorNet::new(&host, device));
         InferenceNet {
             config: net.config,
             device: device.clone(),
-            engine: Engine::Tensors(Arc::new(TensorNet::new(&folded(net), device))),
+            heads: host.has_heads().then(|| program.clone()),
+            engine: Engine::Tensors(program),
         }
     }
 
@@ -66,10 +74,12 @@ impl InferenceNet {
             Isa::available().contains(&isa),
             "this CPU cannot run the {isa:?} kernels"
         );
+        let host = folded(net);
         InferenceNet {
             config: net.config,
             device: Device::flex(),
-            engine: Engine::Cpu(Arc::new(CpuNet::with_isa(&folded(net), isa))),
+            heads: (host.has_heads()).then(|| Arc::new(TensorNet::new(&host, &Device::flex()))),
+            engine: Engine::Cpu(Arc::new(CpuNet::with_isa(&host, isa))),
         }
     }
 
@@ -129,6 +139,17 @@ impl InferenceNet {
         (logits, values)
     }
 
+    /// The auxiliary heads' predictions for `n` encoded positions (laid out as for
+    /// [`InferenceNet::predict`]), the score in points; `None` for a net without those heads.
+    pub fn heads(&self, inputs: &[f32], n: usize) -> Option<Vec<Heads>> {
+        let program = self.heads.as_ref()?;
+        let device = match &self.engine {
+            Engine::Cpu(_) => Device::flex(),
+            Engine::Tensors(_) => self.device.clone(),
+        };
+        Some(program.heads(inputs, n, &device))
+    }
+
     fn outputs(&self, n: usize) -> (Vec<f32>, Vec<f32>) {
         (vec![0.0; n * self.config.num_actions], vec![0.0; n])
     }
@@ -150,6 +171,8 @@ fn folded(net: &Net) -> HostNet {
         policy_fc: linear(&net.policy_fc),
         value_fc: linear(&net.value_fc),
         value_out: linear(&net.value_out),
+        ownership: net.ownership.as_ref().map(fold),
+        score_out: net.score_out.as_ref().map(linear),
     }
 }
 
@@ -265,6 +288,8 @@ struct TensorNet {
     value_conv: FusedConv,
     value_fc: Dense,
     value_out: Dense,
+    ownership: Option<FusedConv>,
+    score_out: Option<Dense>,
     /// The gather for a full chunk of positions, built once.
     chunk_taps: Taps,
 }
@@ -281,6 +306,8 @@ impl TensorNet {
             value_conv: conv(&f.value_conv),
             value_fc: Dense::new(&f.value_fc, device),
             value_out: Dense::new(&f.value_out, device),
+            ownership: f.ownership.as_ref().map(conv),
+            score_out: f.score_out.as_ref().map(|l| Dense::new(l, device)),
             chunk_taps: Taps::new(Taps::chunk_positions(&f.config, device), &f.config, device),
         }
     }
@@ -289,20 +316,51 @@ impl TensorNet {
     /// `[N * cells, planes]` rows.
     fn forward(&self, x: Tensor<2>, taps: &Taps) -> (Tensor<2>, Tensor<2>) {
         let n = taps.len();
+        let x = self.tower(x, taps);
+        let cells = self.config.input.cells();
+        let p = relu(self.policy_conv.forward(x.clone(), taps));
+        let p = p.reshape([n, cells * self.config.size.policy_channels]);
+        let v = self.value_hidden(x, taps);
+        (self.policy_fc.forward(p), self.value_out.forward(v).tanh())
+    }
+
+    /// The stem and the residual tower: `[N * cells, C]` features.
+    fn tower(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
         let mut x = relu(self.stem.forward(x, taps));
         for (a, b) in &self.blocks {
             let h = relu(a.forward(x.clone(), taps));
             x = relu(b.forward(h, taps) + x);
         }
+        x
+    }
+
+    /// The value head's hidden layer `[N, hidden]` on the tower's features.
+    fn value_hidden(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
         let cells = self.config.input.cells();
-        let p = relu(self.policy_conv.forward(x.clone(), taps));
-        let p = p.reshape([n, cells * self.config.size.policy_channels]);
         let v = relu(self.value_conv.forward(x, taps));
-        let v = relu(
-            self.value_fc
-                .forward(v.reshape([n, cells * self.config.size.value_channels])),
-        );
-        (self.policy_fc.forward(p), self.value_out.forward(v).tanh())
+        let v = v.reshape([taps.len(), cells * self.config.size.value_channels]);
+        relu(self.value_fc.forward(v))
+    }
+
+    /// [`InferenceNet::heads`]: ownership (tanh of its 1x1 convolution) and the score head (trained
+    /// on the margin over the board's cells, so scaled back to points).
+    fn heads(&self, inputs: &[f32], n: usize, device: &Device) -> Vec<Heads> {
+        let s = self.config.input;
+        let cells = s.cells();
+        let taps = Taps::new(n, &self.config, device);
+        let x = self.tower(input_rows(&inputs[..n * s.len()], n, s, device), &taps);
+        let ownership =
+            (self.ownership.as_ref()).map(|o| host_vec(o.forward(x.clone(), &taps).tanh()));
+        let score =
+            (self.score_out.as_ref()).map(|d| host_vec(d.forward(self.value_hidden(x, &taps))));
+        (0..n)
+            .map(|i| Heads {
+                ownership: ownership
+                    .as_ref()
+                    .map(|o| o[i * cells..(i + 1) * cells].to_vec()),
+                score: score.as_ref().map(|s| s[i] * cells as f32),
+            })
+            .collect()
     }
 
     /// [`InferenceNet::predict`] in chunks that keep each layer's data in cache.
@@ -410,5 +468,69 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_auxiliary_heads_match_the_plain_net_and_are_absent_without_them() {
+        let input = Shape {
+            planes: 3,
+            height: 5,
+            width: 5,
+        };
+        let size = NetSize {
+            ownership: true,
+            score: true,
+            ..NetSize::new(1, 16)
+        };
+        let config = NetConfig {
+            input,
+            num_actions: 26,
+            size,
+        };
+        let net = Net::new(&config, 7, &Device::flex());
+        let n = 3;
+        let inputs: Vec<f32> = (0..n * input.len())
+            .map(|i| ((i * 5 + i / 3) % 3 == 0) as u8 as f32)
+            .collect();
+        let device = Device::flex();
+        let taps = Taps::new(n, &config, &device);
+        let want = net.forward(input_rows(&inputs, n, input, &device), &taps);
+        let (owners, scores) = (
+            host_vec(want.ownership.unwrap()),
+            host_vec(want.score.unwrap()),
+        );
+        let engines = [
+            InferenceNet::from_net(&net, &device),
+            InferenceNet::tensor_program(&net, &device),
+        ];
+        for engine in engines {
+            let heads = engine.heads(&inputs, n).expect("the net has heads");
+            assert_eq!(heads.len(), n);
+            for (i, h) in heads.iter().enumerate() {
+                let ownership = h.ownership.as_ref().expect("an ownership head");
+                for (got, want) in ownership.iter().zip(&owners[i * 25..(i + 1) * 25]) {
+                    assert!((got - want).abs() < 1e-4, "{got} vs {want}");
+                }
+                let score = h.score.expect("a score head");
+                assert!(
+                    (score - 25.0 * scores[i]).abs() < 1e-3,
+                    "{score} vs {}",
+                    scores[i]
+                );
+            }
+        }
+        let plain = Net::new(
+            &NetConfig {
+                size: NetSize::new(1, 16),
+                ..config
+            },
+            7,
+            &device,
+        );
+        assert!(
+            InferenceNet::from_net(&plain, &device)
+                .heads(&inputs, n)
+                .is_none()
+        );
     }
 }

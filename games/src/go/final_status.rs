@@ -1,7 +1,8 @@
 //! The end of a game as players count it: which stones are dead, which live in seki, and the
 //! area score once the dead are taken off.
 //!
-//! No network here knows ownership, so it is estimated the classic way, by Monte Carlo playouts
+//! The owners come from a network's ownership head where the caller has one
+//! ([`Go::status_from`]); otherwise they are estimated the classic way, by Monte Carlo playouts
 //! (as Go programs did before ownership heads): from the position, both sides play uniformly
 //! random legal moves that never fill their own true eye (see `eyes`) nor put a chain of their
 //! own of two or more stones in atari (so seki survives), passing only when no other move is
@@ -58,7 +59,14 @@ impl Go {
     /// The final status of the position, estimated over `playouts` random playouts seeded by
     /// `seed` (see the module documentation).
     pub fn estimate_end(&self, playouts: usize, seed: u64) -> FinalStatus {
-        let ownership = self.ownership(playouts, seed);
+        self.status_from(self.ownership(playouts, seed))
+    }
+
+    /// The final status of the position given each point's expected final owner in action
+    /// order (1 Black, -1 White), from playouts or an ownership head: a chain is dead when its
+    /// mean owner, from its own colour's side, is below [`DEAD_BELOW`].
+    pub fn status_from(&self, ownership: Vec<f32>) -> FinalStatus {
+        assert_eq!(ownership.len(), self.pass_action(), "one owner per point");
         let n = self.size();
         let mut dead_points = Vec::new();
         let mut dead = Vec::new();
