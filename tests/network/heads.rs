@@ -1,7 +1,7 @@
 //! KataGo's auxiliary heads: a network with ownership and score heads learns the end of Go
 //! games (the targets are `Go::final_ownership` and `Go::final_score`, which `games` checks
 //! against GNU Go's counts), reports their losses, saves and loads them, and is refused where a
-//! plain architecture is asked for. Inference, which skips the heads, is unchanged.
+//! plain architecture is asked for. The search's inference, which skips the heads, is unchanged.
 
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
