@@ -23,13 +23,19 @@ pub struct NetSize {
     pub value_hidden: usize,
     /// KataGo's ownership head: each cell's final owner from the mover's view (a 1x1
     /// convolution of the tower, then tanh), trained on the game's end. Games with territory
-    /// only (Go); a training target that search does not read.
+    /// only (Go); a training target that the search does not read (GTP analysis shows it).
     #[serde(default, skip_serializing_if = "is_false")]
     pub ownership: bool,
     /// A score head: the final score margin for the mover, over the board's cells (a linear
     /// layer on the value head's hidden units), trained on the game's end. Scored games only.
     #[serde(default, skip_serializing_if = "is_false")]
     pub score: bool,
+    /// KataGo's global pooling, simplified: in every second residual block (the second, the
+    /// fourth, ...) the first convolution's output is pooled over the board (each channel's mean
+    /// and max), and a linear layer of those `2 x channels` values adds a bias per channel to
+    /// every cell before the second convolution, so each cell sees the whole board at once.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub global_pooling: bool,
 }
 
 /// Left out of the serialized form when off, so architectures from before the auxiliary heads
@@ -62,7 +68,13 @@ impl NetSize {
             value_hidden: default_value_hidden(),
             ownership: false,
             score: false,
+            global_pooling: false,
         }
+    }
+
+    /// Whether residual block `block` (from 0) pools globally ([`NetSize::global_pooling`]).
+    pub fn pools(&self, block: usize) -> bool {
+        self.global_pooling && block % 2 == 1
     }
 
     /// Whether the network has a head beyond policy and value.
@@ -146,7 +158,8 @@ impl NetConfig {
         );
         let conv3 = |cin: u64, cout: u64| 2 * cells * cin * cout * 9;
         let stem = conv3(self.input.planes as u64, c);
-        let tower = 2 * s.blocks as u64 * conv3(c, c);
+        let pooled = (0..s.blocks).filter(|&b| s.pools(b)).count() as u64;
+        let tower = 2 * s.blocks as u64 * conv3(c, c) + pooled * 2 * (2 * c) * c;
         let policy = 2 * cells * c * p + 2 * cells * p * self.num_actions as u64;
         let value = 2 * cells * c * v + 2 * cells * v * h + 2 * h;
         stem + tower + policy + value

@@ -48,6 +48,8 @@ pub struct HostNet {
     pub stem: HostConv,
     /// Residual blocks' two convolutions.
     pub blocks: Vec<(HostConv, HostConv)>,
+    /// Each block's global pooling layer (`[2C, C]`), where it has one.
+    pub pools: Vec<Option<HostLinear>>,
     /// Policy head 1x1 convolution.
     pub policy_conv: HostConv,
     /// Value head 1x1 convolution.
@@ -117,6 +119,8 @@ pub struct CpuNet {
     /// For each cell, its 3x3 neighbourhood's cells in (dy, dx) order (`u32::MAX` off the board).
     neighbours: Vec<[u32; 9]>,
     blocks: Vec<(Conv3x3, Conv3x3)>,
+    /// Each block's global pooling layer, `[2C, channels]`, where it has one.
+    pools: Vec<Option<Packed>>,
     plan: TilePlan,
     /// Both heads' 1x1 convolutions: policy channels, then value channels.
     heads: Packed,
@@ -161,6 +165,8 @@ struct Scratch {
     value: Vec<f32>,
     logits: Vec<f32>,
     hidden: Vec<f32>,
+    pooled: Vec<f32>,
+    pool_bias: Vec<f32>,
 }
 
 thread_local! {
@@ -225,6 +231,9 @@ impl CpuNet {
                 .blocks
                 .iter()
                 .map(|(a, b)| (conv3(a), conv3(b)))
+                .collect(),
+            pools: (net.pools.iter())
+                .map(|p| p.as_ref().map(linear))
                 .collect(),
             plan: TilePlan::new(c.input.height, c.input.width),
             heads: Packed::new(&heads_w, &heads_b, channels, pc + vc),
@@ -295,8 +304,13 @@ impl CpuNet {
                 v: take(&mut s.v, v),
                 m: take(&mut s.m, mm),
             };
-            for (a, b) in &self.blocks {
+            let pooled = take(&mut s.pooled, m * 2 * self.config.size.channels);
+            let bias = take(&mut s.pool_bias, m * c);
+            for ((a, b), pool) in self.blocks.iter().zip(&self.pools) {
                 a.forward::<V>(&self.plan, cells, m, x, h, false, &mut ws);
+                if let Some(pool) = pool {
+                    self.pool::<V>(pool, h, m, pooled, bias);
+                }
                 b.forward::<V>(&self.plan, cells, m, h, x, true, &mut ws);
             }
         }
@@ -330,6 +344,41 @@ impl CpuNet {
         {
             let dot: f32 = row.iter().zip(&self.value_out).map(|(h, w)| h * w).sum();
             *v = (dot + self.value_out_bias).tanh();
+        }
+    }
+
+    /// Global pooling ([`super::NetSize::global_pooling`]): each of the `m` positions' channel
+    /// means and maxes over its cells in `h` go through `pool`, whose output is added to every
+    /// cell of that position (padded channels get zero: `pool`'s padded columns are zero).
+    #[inline(always)]
+    fn pool<V: Vector>(
+        &self,
+        pool: &Packed,
+        h: &mut [f32],
+        m: usize,
+        pooled: &mut [f32],
+        bias: &mut [f32],
+    ) {
+        let (cells, c) = (self.config.input.cells(), self.channels);
+        let real = self.config.size.channels;
+        for (g, position) in pooled.chunks_exact_mut(2 * real).zip(h.chunks_exact(cells * c)) {
+            let (mean, max) = g.split_at_mut(real);
+            mean.fill(0.0);
+            max.fill(f32::NEG_INFINITY);
+            for row in position.chunks_exact(c) {
+                for ((s, hi), v) in mean.iter_mut().zip(max.iter_mut()).zip(row) {
+                    *s += v;
+                    *hi = hi.max(*v);
+                }
+            }
+            mean.iter_mut().for_each(|s| *s /= cells as f32);
+        }
+        pool.apply::<V>(pooled, 2 * real, m, bias);
+        bias_relu::<V>(bias, m, &pool.bias, false);
+        for (b, position) in bias.chunks_exact(c).zip(h.chunks_exact_mut(cells * c)) {
+            for row in position.chunks_exact_mut(c) {
+                row.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+            }
         }
     }
 

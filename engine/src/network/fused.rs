@@ -19,7 +19,7 @@ use super::config::NetConfig;
 use super::cpu::{CpuNet, HostConv, HostLinear, HostNet};
 use super::device::is_cpu;
 use super::kernels::Isa;
-use super::layers::{Taps, host_vec, input_rows, weight_matrix};
+use super::layers::{Taps, add_per_position, global_pool, host_vec, input_rows, weight_matrix};
 use super::model::{ConvBn, Net};
 use crate::evaluator::Heads;
 
@@ -166,6 +166,9 @@ fn folded(net: &Net) -> HostNet {
             .iter()
             .map(|b| (fold(&b.a), fold(&b.b)))
             .collect(),
+        pools: (net.blocks.iter())
+            .map(|b| b.pool.as_ref().map(linear))
+            .collect(),
         policy_conv: fold(&net.policy_conv),
         value_conv: fold(&net.value_conv),
         policy_fc: linear(&net.policy_fc),
@@ -283,6 +286,7 @@ struct TensorNet {
     config: NetConfig,
     stem: FusedConv,
     blocks: Vec<(FusedConv, FusedConv)>,
+    pools: Vec<Option<Dense>>,
     policy_conv: FusedConv,
     policy_fc: Dense,
     value_conv: FusedConv,
@@ -301,6 +305,9 @@ impl TensorNet {
             config: f.config,
             stem: conv(&f.stem),
             blocks: f.blocks.iter().map(|(a, b)| (conv(a), conv(b))).collect(),
+            pools: (f.pools.iter())
+                .map(|p| p.as_ref().map(|l| Dense::new(l, device)))
+                .collect(),
             policy_conv: conv(&f.policy_conv),
             policy_fc: Dense::new(&f.policy_fc, device),
             value_conv: conv(&f.value_conv),
@@ -327,8 +334,12 @@ impl TensorNet {
     /// The stem and the residual tower: `[N * cells, C]` features.
     fn tower(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
         let mut x = relu(self.stem.forward(x, taps));
-        for (a, b) in &self.blocks {
-            let h = relu(a.forward(x.clone(), taps));
+        for ((a, b), pool) in self.blocks.iter().zip(&self.pools) {
+            let mut h = relu(a.forward(x.clone(), taps));
+            if let Some(pool) = pool {
+                let bias = pool.forward(global_pool(h.clone(), taps.len()));
+                h = add_per_position(h, bias);
+            }
             x = relu(b.forward(h, taps) + x);
         }
         x
@@ -433,11 +444,17 @@ mod tests {
         };
         let mut odd = NetSize::new(2, 40);
         (odd.policy_channels, odd.value_channels, odd.value_hidden) = (3, 5, 20);
+        let pooled = |blocks, channels| NetSize {
+            global_pooling: true,
+            ..NetSize::new(blocks, channels)
+        };
         let nets = [
             (shape(2, 6, 7), 7, NetSize::new(2, 64)),
             (shape(17, 9, 9), 82, NetSize::new(1, 64)),
             (shape(2, 3, 3), 9, NetSize::new(2, 32)),
             (shape(3, 5, 4), 11, odd),
+            (shape(17, 7, 7), 50, pooled(4, 32)),
+            (shape(3, 5, 4), 11, pooled(2, 40)),
         ];
         for (input, actions, size) in nets {
             let net = trained(input, actions, size);

@@ -174,3 +174,21 @@ pub fn host_vec<const D: usize>(t: Tensor<D>) -> Vec<f32> {
         .try_into_vec::<f32>()
         .expect("network tensors are f32")
 }
+
+/// Global pooling of `h`, `[n * cells, C]` rows of `n` positions: each position's mean and max
+/// of every channel over its cells, as `[n, 2C]` (the means, then the maxes).
+pub fn global_pool(h: Tensor<2>, n: usize) -> Tensor<2> {
+    let [rows, c] = h.dims();
+    let per_position = h.reshape([n, rows / n.max(1), c]);
+    let mean = per_position.clone().mean_dim(1);
+    let max = per_position.max_dim(1);
+    Tensor::cat(vec![mean, max], 2).reshape([n, 2 * c])
+}
+
+/// `h` (`[n * cells, C]`) with `bias[i]` (`[n, C]`) added to every cell of position `i`.
+pub fn add_per_position(h: Tensor<2>, bias: Tensor<2>) -> Tensor<2> {
+    let [rows, c] = h.dims();
+    let n = bias.dims()[0];
+    let per_position = h.reshape([n, rows / n.max(1), c]);
+    (per_position + bias.unsqueeze_dim::<3>(1)).reshape([rows, c])
+}

@@ -19,7 +19,7 @@ use rand::rngs::SmallRng;
 use rand_distr::{Distribution, Normal};
 
 use super::config::NetConfig;
-use super::layers::{Taps, host_vec, input_rows, weight_matrix};
+use super::layers::{Taps, add_per_position, global_pool, host_vec, input_rows, weight_matrix};
 use crate::hash::fnv1a64;
 
 /// A convolution without bias followed by batch normalisation.
@@ -74,18 +74,26 @@ pub fn batch_norm_rows(bn: &BatchNorm, x: Tensor<2>) -> Tensor<2> {
     centered * scale + beta
 }
 
-/// Two 3x3 conv-BN layers with a skip connection.
+/// Two 3x3 conv-BN layers with a skip connection, and global pooling between them where the
+/// architecture asks ([`super::NetSize::global_pooling`]).
 #[derive(Module, Debug)]
 pub struct ResBlock {
     /// First layer (followed by ReLU).
     pub a: ConvBn,
     /// Second layer (its output is added to the block input before the ReLU).
     pub b: ConvBn,
+    /// Global pooling: from each channel's mean and max over the board (`2C`) to a bias per
+    /// channel added to every cell of the first layer's output.
+    pub pool: Option<Linear>,
 }
 
 impl ResBlock {
     fn forward(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
-        let h = relu(self.a.forward(x.clone(), taps));
+        let mut h = relu(self.a.forward(x.clone(), taps));
+        if let Some(pool) = &self.pool {
+            let bias = pool.forward(global_pool(h.clone(), taps.len()));
+            h = add_per_position(h, bias);
+        }
         relu(self.b.forward(h, taps) + x)
     }
 }
@@ -142,9 +150,10 @@ impl Net {
         let net = Net {
             stem: b.conv_bn(config.input.planes, s.channels, 3),
             blocks: (0..s.blocks)
-                .map(|_| ResBlock {
+                .map(|i| ResBlock {
                     a: b.conv_bn(s.channels, s.channels, 3),
                     b: b.conv_bn(s.channels, s.channels, 3),
+                    pool: s.pools(i).then(|| b.linear(2 * s.channels, s.channels)),
                 })
                 .collect(),
             policy_conv: b.conv_bn(s.channels, s.policy_channels, 1),
