@@ -124,7 +124,7 @@ pub struct ServeOptions {
 /// Where the owners that judge dead stones come from (GTP `final_score`, `final_status_list`).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, clap::ValueEnum)]
 pub enum DeadStones {
-    /// Monte Carlo playouts from the position (`rzero_games::go::FinalStatus`).
+    /// Random playouts from the position (see `rzero_games::go::FinalStatus`).
     #[default]
     Playouts,
     /// The player's ownership head, where its network has one (playouts otherwise).

@@ -232,9 +232,7 @@ impl CpuNet {
                 .iter()
                 .map(|(a, b)| (conv3(a), conv3(b)))
                 .collect(),
-            pools: (net.pools.iter())
-                .map(|p| p.as_ref().map(linear))
-                .collect(),
+            pools: (net.pools.iter()).map(|p| p.as_ref().map(linear)).collect(),
             plan: TilePlan::new(c.input.height, c.input.width),
             heads: Packed::new(&heads_w, &heads_b, channels, pc + vc),
             policy_fc: linear(&net.policy_fc),
@@ -361,7 +359,10 @@ impl CpuNet {
     ) {
         let (cells, c) = (self.config.input.cells(), self.channels);
         let real = self.config.size.channels;
-        for (g, position) in pooled.chunks_exact_mut(2 * real).zip(h.chunks_exact(cells * c)) {
+        for (g, position) in pooled
+            .chunks_exact_mut(2 * real)
+            .zip(h.chunks_exact(cells * c))
+        {
             let (mean, max) = g.split_at_mut(real);
             mean.fill(0.0);
             max.fill(f32::NEG_INFINITY);
