@@ -30,6 +30,15 @@ impl Player {
         }
     }
 
+    /// 1 for `First`, -1 for `Second`: turns a quantity for the first player into one for this
+    /// player and back (outcomes, scores, ownership).
+    pub fn sign(self) -> i8 {
+        match self {
+            Player::First => 1,
+            Player::Second => -1,
+        }
+    }
+
     /// 0 for `First`, 1 for `Second`: an index for per-player arrays.
     pub fn index(self) -> usize {
         self as usize

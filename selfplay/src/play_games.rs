@@ -322,7 +322,7 @@ fn play_move<G: Game>(
         .map(|(mut sample, mover)| {
             sample.z = status.value_for(mover).unwrap_or(0.0);
             // Targets for the side to move: the first player's, or their negation.
-            let sign = if mover == Player::First { 1 } else { -1 };
+            let sign = mover.sign();
             if let Some(owners) = &ownership {
                 sample.ownership = owners.iter().map(|&o| sign * o).collect();
             }

@@ -216,38 +216,38 @@ pub struct HeadView {
 }
 
 impl HeadView {
-    /// The view of `game` from `heads`: those of `game` itself first, then one per action of
-    /// `moves` (the position after it, whose side to move is the opponent). The ownership head's
-    /// cells are row by row from the bottom, as Go's actions are.
-    pub fn new<G: Game>(game: &G, moves: &[rzero_engine::Action], heads: &[Heads]) -> HeadView {
-        let Some((root, after)) = heads.split_first() else {
+    /// What `heads` (a player's [`rzero_engine::contest::Contestant::heads`]) says about `game`
+    /// and the position after each of its legal moves, whose side to move is the opponent. Asks
+    /// about `game` alone first, so a player without heads costs nothing more. The ownership
+    /// head's cells are row by row from the bottom, as Go's actions are.
+    pub fn of<G: Game>(game: &G, mut heads: impl FnMut(&[G]) -> Option<Vec<Heads>>) -> HeadView {
+        let root = heads(std::slice::from_ref(game)).and_then(|h| h.into_iter().next());
+        let Some(root) = root else {
             return HeadView::default();
         };
+        let mut moves = Vec::new();
+        game.legal_actions(&mut moves);
+        let after: Vec<G> = (moves.iter())
+            .map(|&action| {
+                let mut next = game.clone();
+                next.play(action);
+                next
+            })
+            .collect();
+        let mover = f32::from(game.to_move().sign());
         let mut leads = vec![None; game.num_actions()];
-        for (&action, h) in moves.iter().zip(after) {
-            let mut next = game.clone();
-            next.play(action);
-            let exact = next
-                .status()
-                .is_over()
-                .then(|| next.final_score())
-                .flatten();
-            let mover = if game.to_move() == Player::First {
-                1.0
-            } else {
-                -1.0
-            };
-            leads[action] = exact.map(|s| mover * s).or(h.score.map(|s| -s));
+        for ((&action, next), h) in moves
+            .iter()
+            .zip(&after)
+            .zip(heads(&after).unwrap_or_default())
+        {
+            let exact = next.status().is_over().then(|| next.final_score());
+            leads[action] = exact.flatten().map(|s| mover * s).or(h.score.map(|s| -s));
         }
-        let rows = game.shape().height;
-        let ownership = root.ownership.as_ref().map(|owners| {
-            let width = owners.len() / rows.max(1);
-            owners
-                .chunks(width.max(1))
-                .rev()
-                .flatten()
-                .copied()
-                .collect()
+        let rows = game.shape().height.max(1);
+        let ownership = root.ownership.map(|owners| {
+            let width = (owners.len() / rows).max(1);
+            owners.chunks(width).rev().flatten().copied().collect()
         });
         HeadView { ownership, leads }
     }

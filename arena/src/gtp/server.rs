@@ -420,7 +420,7 @@ impl<G: ArenaGame> Server<G> {
             }
         };
         let heads = match self.analysed(request.player) {
-            Ok(game) => self.head_view(&game),
+            Ok(game) => HeadView::of(&game, |positions| self.engine.heads(positions)),
             Err(_) => HeadView::default(),
         };
         let mut stream = Stream::new(out, id, &request, heads);
@@ -446,22 +446,6 @@ impl<G: ArenaGame> Server<G> {
         match searched {
             Ok(()) => stream.finish(None),
             Err(message) => stream.fail(&message),
-        }
-    }
-
-    /// What the player's auxiliary heads say about `game` and each legal move in it.
-    fn head_view(&mut self, game: &G) -> HeadView {
-        let mut moves = Vec::new();
-        game.legal_actions(&mut moves);
-        let after = moves.iter().map(|&action| {
-            let mut next = game.clone();
-            next.play(action);
-            next
-        });
-        let positions: Vec<G> = std::iter::once(game.clone()).chain(after).collect();
-        match self.engine.heads(&positions) {
-            Some(heads) => HeadView::new(game, &moves, &heads),
-            None => HeadView::default(),
         }
     }
 
@@ -698,11 +682,7 @@ impl<G: ArenaGame> Server<G> {
         }
         let heads = self.engine.heads(std::slice::from_ref(game))?;
         let owners = heads.into_iter().next()?.ownership?;
-        let sign = if game.to_move() == Player::First {
-            1.0
-        } else {
-            -1.0
-        };
+        let sign = f32::from(game.to_move().sign());
         Some(owners.into_iter().map(|o| sign * o).collect())
     }
 
