@@ -1,7 +1,7 @@
 //! Bots against each other and against known facts: rollout UCT never loses to the perfect
 //! tic-tac-toe player, the exact solver reproduces the counts in data/counts/.
 //!
-//! `cargo test --release -p rzero --test bots`
+//! `cargo test --release -p rzero --test integration bots::`
 
 use rzero_engine::bot::{Bot, BotError, MctsBot, MinimaxBot, RandomBot};
 use rzero_engine::minimax::Minimax;

@@ -1,6 +1,6 @@
 //! Random opening lines (`rzero_engine::opening`): legal, never game-ending, filtered, seeded.
 //!
-//! `cargo test --release -p rzero --test opening`
+//! `cargo test --release -p rzero --test integration opening::`
 
 use rand::SeedableRng;
 use rand::rngs::SmallRng;

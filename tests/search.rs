@@ -1,7 +1,7 @@
 //! The search on real games: tactics with the rules as the only guide, the MCTS-solver against
 //! the exact tic-tac-toe values, Gumbel against misleading priors, reproducibility and errors.
 //!
-//! `cargo test --release -p rzero --test search`
+//! `cargo test --release -p rzero --test integration search::`
 
 use rzero_engine::evaluators::{RolloutEvaluator, UniformEvaluator};
 use rzero_engine::minimax::Minimax;

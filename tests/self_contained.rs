@@ -2,7 +2,7 @@
 //! a path outside the checkout (a sibling `shared` folder, a build machine's home or work
 //! directory), since a fresh clone has nothing beside it.
 //!
-//! `cargo test --release -p rzero --test self_contained`
+//! `cargo test --release -p rzero --test integration self_contained::`
 
 use std::fs;
 use std::path::{Path, PathBuf};

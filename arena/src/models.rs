@@ -42,6 +42,15 @@ pub struct ShippedModel {
     pub options: &'static str,
 }
 
+impl ShippedModel {
+    /// The komi it was trained and measured at (`game_config.komi` in its `meta.json`); `None`
+    /// for games without komi.
+    pub fn komi(&self) -> Option<f32> {
+        let meta: serde_json::Value = serde_json::from_slice(self.meta).ok()?;
+        Some(meta["game_config"]["komi"].as_f64()? as f32)
+    }
+}
+
 /// The model whose checkpoint is `arena/models/$dir/`, compiled in.
 macro_rules! shipped {
     ($game:literal, $size:literal, $dir:literal, $options:literal) => {

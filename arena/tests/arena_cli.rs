@@ -2,7 +2,7 @@
 //! run directories, the ladder, reviews of played games, and one-line errors for bad specs and
 //! flags.
 
-mod support;
+use crate::support;
 
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::matches::{read_records, run_match};

@@ -3,7 +3,7 @@
 //! GPU as on the CPU (it draws every game against the perfect player), and a device the
 //! machine lacks is named in one line.
 
-mod support;
+use crate::support;
 
 use std::process::Output;
 

@@ -1,6 +1,6 @@
 //! Maximum-likelihood Elo against published and closed-form answers.
 
-mod common;
+use crate::common;
 
 use common::{laskos, pair};
 use rand::rngs::SmallRng;

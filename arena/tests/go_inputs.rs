@@ -3,7 +3,7 @@
 //! `--size` and `--komi`, and each network reads positions with its own inputs. A plain network
 //! at another komi than its own plays with a warning, as after GTP's `komi`.
 
-mod support;
+use crate::support;
 
 use std::path::Path;
 

@@ -3,7 +3,7 @@
 //! against GNU Go on 5x5 completes, and GNU Go cleans up the dead stones before the count
 //! (skipped when GNU Go is not installed).
 
-mod support;
+use crate::support;
 
 use rzero_arena::formats::records::{EndReason, count_agreement};
 use rzero_arena::games::ArenaGame;

@@ -5,7 +5,7 @@
 //! stones against the GTP specification's table, `kgs-time_settings`, `printsgf`, and a search
 //! player passing to win once the opponent has passed.
 
-mod support;
+use crate::support;
 
 use std::time::Duration;
 

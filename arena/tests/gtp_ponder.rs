@@ -3,7 +3,7 @@
 //! pondering (counted from the `kata-genmove_analyze` lines of two seeded runs that differ only
 //! in pondering); a command arriving while it ponders is answered at once.
 
-mod support;
+use crate::support;
 
 use std::time::{Duration, Instant};
 

@@ -4,7 +4,7 @@
 //! `printsgf` after `loadsgf` gives the record's moves back; bad files get one-line errors and
 //! leave the game as it was.
 
-mod support;
+use crate::support;
 
 use std::io::Read;
 

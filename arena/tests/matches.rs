@@ -1,7 +1,7 @@
 //! Matches through the arena's runner: tic-tac-toe facts (perfect play draws; the perfect player
 //! never loses), resuming, concurrency, openings, the SPRT and failing external engines.
 
-mod support;
+use crate::support;
 
 use std::collections::BTreeSet;
 

@@ -2,7 +2,7 @@
 //! `random` in a short match, and the binaries a user runs play it by default (`play` in the
 //! terminal and over GTP).
 
-mod support;
+use crate::support;
 
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::matches::run_match;

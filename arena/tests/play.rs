@@ -1,9 +1,9 @@
 //! `play` through a pipe: a whole connect-four game against a seeded fast engine, with a bad
 //! move, an undo and a hint; the transcript echoes the input; the end of the input ends cleanly.
 //! The first line names the opponent: every shipped model with its iteration, the fallback,
-//! checkpoints and other specs.
+//! checkpoints and other specs. The shipped go7 plays at its own komi.
 
-mod support;
+use crate::support;
 
 use rzero_arena::models::MODELS;
 use rzero_games::tictactoe::TicTacToe;
@@ -150,4 +150,20 @@ fn the_first_line_names_the_fallback_checkpoints_and_other_players() {
         let line = first_line(&["--game", "tictactoe", "--player", spec]);
         assert_eq!(line, format!("Playing against {want}"));
     }
+}
+
+/// go7 plays at the komi it was trained and measured at, 7x7's fair 9, unless told otherwise;
+/// other players keep the rules' default. An empty board's count is the komi alone.
+#[test]
+fn the_shipped_go7_plays_at_its_own_komi() {
+    let score = |extra: &[&str]| {
+        let mut args = vec!["--gtp", "--game", "go", "--size", "7"];
+        args.extend(extra);
+        let out = play(&args, "final_score\nquit\n");
+        assert!(out.status.success(), "{}", stderr(&out));
+        stdout(&out).lines().next().unwrap_or_default().to_string()
+    };
+    assert_eq!(score(&[]), "= W+9");
+    assert_eq!(score(&["--komi", "6.5"]), "= W+6.5");
+    assert_eq!(score(&["--player", "random"]), "= W+7.5");
 }

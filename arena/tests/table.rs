@@ -1,6 +1,6 @@
 //! The ratings table rendered for the Laskos three-engine data.
 
-mod common;
+use crate::common;
 
 use rzero_arena::formats::table::render;
 use rzero_arena::statistics::elo::{EloOptions, fit_ratings};

@@ -1,7 +1,7 @@
 //! Connect-four move generation against OEIS A212693: the number of distinct positions after
 //! each number of plies (positions with a completed four are counted, not extended).
 
-mod connect4_support;
+use crate::connect4_support;
 
 use std::collections::{HashMap, HashSet};
 

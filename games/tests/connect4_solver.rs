@@ -1,7 +1,7 @@
 //! The connect-four solver against Pascal Pons' benchmark sets (exact scores computed by his
 //! solver), and the consistency of `analyze`, `best_actions` and `outcome_actions` with `solve`.
 
-mod connect4_support;
+use crate::connect4_support;
 
 use connect4_support::{PonsCase, pons_set};
 use rand::SeedableRng;
@@ -61,8 +61,8 @@ fn begin_sets_sample_scores_are_exact() {
 }
 
 /// Every position of an L1 set (about 1 s for Begin-Easy, 5 min for Begin-Medium, 1.5 h for
-/// Begin-Hard). Run one with e.g. `cargo test --release -p rzero-games --test connect4_solver
-/// begin_easy_full -- --ignored`.
+/// Begin-Hard). Run one with e.g. `cargo test --release -p rzero-games --test integration
+/// connect4_solver::begin_easy_full -- --ignored`.
 #[test]
 #[ignore]
 fn begin_easy_full_scores_are_exact() {
@@ -131,7 +131,8 @@ fn blog_examples() {
 }
 
 /// The column scores of the empty board (Pons' blog): only the centre wins. Minutes:
-/// `cargo test --release -p rzero-games --test connect4_solver empty_board -- --ignored`.
+/// `cargo test --release -p rzero-games --test integration connect4_solver::empty_board --
+/// --ignored`.
 #[test]
 #[ignore]
 fn empty_board_column_scores() {

@@ -1,7 +1,7 @@
 //! True eyes by the diagonal rule, on hand-built positions: the centre, the edge and the corner,
 //! false eyes the opponent can cut through, and walls of one chain.
 
-mod go_support;
+use crate::go_support;
 
 use rzero_engine::{Game, Player};
 use rzero_games::go::Go;

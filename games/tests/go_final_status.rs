@@ -3,7 +3,7 @@
 //! inside the other colour's wall is dead and its point counts for the wall; two groups sharing a
 //! liberty that neither can fill live in seki.
 
-mod go_support;
+use crate::go_support;
 
 use std::fs::File;
 use std::io::Read;

@@ -7,9 +7,9 @@
 //! a damaged architecture that is trusted (as `az:` players trust it) could ask for any amount of
 //! memory.
 //!
-//! Run with `cargo test --release -p rzero-selfplay --test checkpoint_fuzz`.
+//! Run with `cargo test --release -p rzero-selfplay --test integration checkpoint_fuzz::`.
 
-mod fuzz;
+use crate::fuzz;
 
 use std::sync::OnceLock;
 

@@ -1,7 +1,7 @@
 //! The `selfplay` binary: every failure is one `selfplay: ...` line and a non-zero exit, bad
 //! `--device` values included.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::Command;

@@ -1,6 +1,6 @@
 //! The configuration: presets, the TOML round trip, partial files, errors and overrides.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

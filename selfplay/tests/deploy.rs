@@ -160,15 +160,15 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
 fn the_dockerfile_ships_the_workspace_binaries() {
     let dockerfile = std::fs::read_to_string(deploy().join("Dockerfile")).unwrap();
     let arena = std::fs::read_to_string(deploy().join("../arena/Cargo.toml")).unwrap();
-    let mut bins = vec!["selfplay".to_owned()];
-    for line in arena.lines() {
-        let Some(name) = line.strip_prefix("name = \"") else {
-            continue;
-        };
-        if name.trim_end_matches('"') != "rzero-arena" {
-            bins.push(name.trim_end_matches('"').to_owned());
-        }
-    }
+    let arena: toml::Table = arena.parse().unwrap();
+    let mut bins = vec!["selfplay"];
+    bins.extend(
+        arena["bin"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|b| b["name"].as_str().unwrap()),
+    );
     assert_eq!(bins, ["selfplay", "arena", "play"]);
     for bin in bins {
         assert!(

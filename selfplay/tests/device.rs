@@ -6,7 +6,7 @@
 //! at about a second a step on a 2-core machine: the whole preset here took most of CI's time.
 #![cfg(feature = "wgpu")]
 
-mod common;
+use crate::common;
 
 use std::process::Command;
 

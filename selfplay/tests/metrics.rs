@@ -1,6 +1,6 @@
 //! Metrics: JSON lines survive a torn last line, the CSV matches them, and charts are drawn.
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::io::Write;

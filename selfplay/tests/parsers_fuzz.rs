@@ -2,8 +2,8 @@
 //! over a preset, and in a run directory being resumed) and replay chunks. An error or a valid
 //! value, never a panic; a failed read or resume leaves every file as it was.
 
-mod common;
-mod fuzz;
+use crate::common;
+use crate::fuzz;
 
 use proptest::prelude::*;
 use rzero_engine::hash::fnv1a64;

@@ -1,7 +1,7 @@
 //! Replay chunks (round trip, refusal of other games and damaged files), the window (bounded,
 //! newest kept, rebuilt from chunks) and symmetry augmentation, checked against the game rules.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

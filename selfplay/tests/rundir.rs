@@ -1,6 +1,6 @@
 //! Run directory rules: create, refuse, resume, the `latest` pointer and stale temp files.
 
-mod common;
+use crate::common;
 
 use std::fs;
 

@@ -26,8 +26,8 @@ use rzero_selfplay::{Config, GameKind};
 use servers::Server;
 use tempfile::TempDir;
 
-mod common;
-mod servers;
+use crate::common;
+use crate::servers;
 
 /// The processes of one test at a time: the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());

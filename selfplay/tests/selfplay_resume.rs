@@ -3,7 +3,7 @@
 //! metrics and checkpoints; the run directory refuses another game. A run that trains beside
 //! self-play trains each iteration on the samples up to the one before, also after a resume.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 use std::process::{Command, Stdio};

@@ -10,7 +10,7 @@ use rzero_selfplay::scaleout::Lease;
 use rzero_selfplay::store::{Condition, Conditions, Put, Store};
 use servers::Server;
 
-mod servers;
+use crate::servers;
 
 /// One test at a time: each starts a server, and the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());

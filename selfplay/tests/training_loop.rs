@@ -1,7 +1,7 @@
 //! The iteration loop's bookkeeping with a fake training step: chunks, checkpoints, `latest`,
 //! state, metrics, resuming (window rebuilt, redone iterations reproduced exactly).
 
-mod common;
+use crate::common;
 
 use std::fs;
 use std::path::Path;

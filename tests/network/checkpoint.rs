@@ -12,7 +12,7 @@ use rzero_engine::network::{
 };
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::common::{Scratch, batch_of, encode_all, random_positions};
+use super::common::{Scratch, batch_of, encode_all, random_positions};
 
 fn setup() -> (TicTacToe, NetConfig, Batch, Vec<TicTacToe>) {
     let game = TicTacToe::default();

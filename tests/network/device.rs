@@ -15,8 +15,8 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::common::{Scratch, batch_of, encode_all, random_positions};
-use crate::shipped::{check_shipped_models, worst};
+use super::common::{Scratch, batch_of, encode_all, random_positions};
+use super::shipped::{check_shipped_models, worst};
 
 /// Differences allowed between the devices' training losses and outputs after training, which
 /// sum in other orders.

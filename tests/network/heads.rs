@@ -11,7 +11,7 @@ use rzero_engine::network::{Batch, NetConfig, NetSize, TrainConfig, Trainer};
 use rzero_engine::{Game, Player, legal_mask};
 use rzero_games::go::{Go, GoConfig};
 
-use crate::common::Scratch;
+use super::common::Scratch;
 
 fn go5() -> Go {
     Go::new(GoConfig {

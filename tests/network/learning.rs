@@ -15,7 +15,7 @@ use rzero_engine::network::{
 use rzero_engine::{Evaluator, Game};
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::common::{batch_of, random_positions};
+use super::common::{batch_of, random_positions};
 
 /// Game-theoretic values (mover's view) of every reachable position, by hash.
 struct Solver {

@@ -8,7 +8,7 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::common::{batch_of, encode_all, random_positions};
+use super::common::{batch_of, encode_all, random_positions};
 
 /// Builds the game's default net and checks output shapes and masked priors under every
 /// symmetry mode.

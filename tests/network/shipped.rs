@@ -1,5 +1,5 @@
 //! The inference net equals the plain eval-mode network on every shipped model (on the CPU
-//! here; on a GPU in [`crate::device`]).
+//! here; on a GPU in [`super::device`]).
 
 use std::path::{Path, PathBuf};
 
@@ -10,7 +10,7 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::common::{encode_all, random_positions};
+use super::common::{encode_all, random_positions};
 
 /// Every directory under `dir` holding a `model.safetensors`.
 fn model_dirs(dir: &Path, out: &mut Vec<PathBuf>) {

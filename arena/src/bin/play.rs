@@ -41,7 +41,8 @@ struct Cli {
     /// Go board size (default 9).
     #[arg(long)]
     size: Option<usize>,
-    /// Go komi (default 7.5).
+    /// Go komi (default: the komi the shipped model of the board was trained at, 9 on 7x7; 7.5
+    /// where none ships or with --player).
     #[arg(long, allow_negative_numbers = true)]
     komi: Option<f32>,
     /// The engine's player spec (default: the strongest available for the game).
@@ -110,8 +111,14 @@ impl GameTask for Play {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
-    let game = GameChoice::new(cli.game, cli.size, cli.komi)?;
+    let mut game = GameChoice::new(cli.game, cli.size, cli.komi)?;
     let default = cli.player.is_none();
+    if default && cli.komi.is_none() {
+        // The shipped model plays where it was measured: 7x7's fair komi for go7.
+        if let Some(komi) = strongest(&game).and_then(|m| m.komi()) {
+            game = GameChoice::new(cli.game, cli.size, Some(komi))?;
+        }
+    }
     let text = match cli.player {
         Some(text) => text,
         None => default_player(&game)?,

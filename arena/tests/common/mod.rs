@@ -14,7 +14,6 @@ pub fn laskos() -> Vec<PairResult> {
 }
 
 /// A pair result from `a`'s point of view.
-#[allow(dead_code)] // Each test binary compiles this module; not all of them use everything.
 pub fn pair(a: &str, b: &str, a_wins: u64, draws: u64, a_losses: u64) -> PairResult {
     PairResult {
         a: a.into(),

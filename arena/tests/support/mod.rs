@@ -1,5 +1,4 @@
 //! Helpers shared by the player, match and binary tests.
-#![allow(dead_code)] // Each test binary compiles this module; not all of them use everything.
 
 pub mod session;
 

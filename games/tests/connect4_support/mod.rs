@@ -1,5 +1,5 @@
 //! Ground-truth data for the connect-four tests and the solver bench (`mod connect4_support;`).
-#![allow(dead_code)] // each test target uses only part of it
+#![allow(dead_code)] // The solver bench includes this module and uses only part of it.
 
 use std::fs;
 use std::path::PathBuf;

@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
+#![allow(dead_code)] // The scale-out bench includes this module and uses only part of it.
 
 use std::path::Path;
 

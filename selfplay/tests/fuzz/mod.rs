@@ -1,6 +1,5 @@
 //! What the property tests of damaged files share: damage, and a snapshot of a directory to
 //! show that nothing was written.
-#![allow(dead_code)] // Each test binary compiles this module; not all of them use everything.
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -2,7 +2,6 @@
 //! temporary folder and stopped when dropped: `s3s-fs` (S3), Azurite (Azure Blob Storage) and
 //! fake-gcs-server (Google Cloud Storage). `.ci/run` installs them; a test that needs one fails,
 //! saying how to install it, when it is missing.
-#![allow(dead_code)]
 
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};

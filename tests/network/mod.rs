@@ -3,7 +3,8 @@
 //! the ends of Go games (the ownership and score heads);
 //! with the `wgpu` feature, the same network on a GPU against the CPU.
 //!
-//! Run with `cargo test --release -p rzero --test network` (`--features wgpu` for the GPU).
+//! Run with `cargo test --release -p rzero --test integration network::` (`--features wgpu` for
+//! the GPU).
 
 mod checkpoint;
 mod common;
