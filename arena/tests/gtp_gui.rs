@@ -442,7 +442,7 @@ fn resign_threshold_resigns_after_three_hopeless_moves() {
     }
 }
 
-/// The shipped 9x9 network, which has KataGo's ownership and score heads.
+/// The 9x9 network in training, `arena/models/go9`, with KataGo's ownership and score heads.
 const GO9_HEADS: &str = concat!("az:", env!("CARGO_MANIFEST_DIR"), "/models/go9:sims=100000");
 
 /// A GNU Go record in `data/go/sgf`.
