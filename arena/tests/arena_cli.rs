@@ -2,12 +2,12 @@
 //! run directories, the ladder, reviews of played games, and one-line errors for bad specs and
 //! flags.
 
-use crate::support;
-
+use crate::support::{
+    arena, assert_contains, checkpoint, fake_run, match_options, play, stderr, stdout,
+};
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::matches::{read_records, run_match};
 use rzero_games::tictactoe::TicTacToe;
-use support::{arena, assert_contains, checkpoint, fake_run, match_options, play, stderr, stdout};
 
 /// The table part of `arena`'s output: everything after the `match ...` line.
 fn table_of(text: &str) -> String {

@@ -1,8 +1,6 @@
 //! Maximum-likelihood Elo against published and closed-form answers.
 
-use crate::common;
-
-use common::{laskos, pair};
+use crate::common::{laskos, pair};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use rzero_arena::statistics::elo::{EloError, EloOptions, expected_score, fit_ratings};

@@ -3,13 +3,11 @@
 //! `--size` and `--komi`, and each network reads positions with its own inputs. A plain network
 //! at another komi than its own plays with a warning, as after GTP's `komi`.
 
-use crate::support;
-
 use std::path::Path;
 
+use crate::support::{arena, assert_contains, checkpoint, play, stderr, stdout};
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig, GoInputs};
-use support::{arena, assert_contains, checkpoint, play, stderr, stdout};
 
 const LEVERS: GoInputs = GoInputs {
     komi: true,

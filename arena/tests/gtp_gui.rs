@@ -5,14 +5,12 @@
 //! stones against the GTP specification's table, `kgs-time_settings`, `printsgf`, and a search
 //! player passing to win once the opponent has passed.
 
-use crate::support;
-
 use std::time::Duration;
 
+use crate::support::session::Session;
 use rzero_arena::formats::sgf_read::read_go;
 use rzero_engine::Game;
 use rzero_games::go::{Go, GoConfig};
-use support::session::Session;
 
 /// One `info` entry as read back.
 #[derive(Debug)]

@@ -3,11 +3,9 @@
 //! pondering (counted from the `kata-genmove_analyze` lines of two seeded runs that differ only
 //! in pondering); a command arriving while it ponders is answered at once.
 
-use crate::support;
-
 use std::time::{Duration, Instant};
 
-use support::session::Session;
+use crate::support::session::Session;
 
 /// The root's visits and the best move's expected line in the last `info` line of a
 /// `kata-genmove_analyze` response.

@@ -4,13 +4,11 @@
 //! `printsgf` after `loadsgf` gives the record's moves back; bad files get one-line errors and
 //! leave the game as it was.
 
-use crate::support;
-
 use std::io::Read;
 
+use crate::support::session::Session;
 use flate2::read::GzDecoder;
 use serde_json::Value;
-use support::session::Session;
 
 /// A record of `data/go/sgf/`.
 fn record(name: &str) -> String {

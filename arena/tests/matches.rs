@@ -1,17 +1,15 @@
 //! Matches through the arena's runner: tic-tac-toe facts (perfect play draws; the perfect player
 //! never loses), resuming, concurrency, openings, the SPRT and failing external engines.
 
-use crate::support;
-
 use std::collections::BTreeSet;
 
+use crate::support::{fake_engine, match_options};
 use rzero_arena::formats::records::{EndReason, GameRecord, Outcome, Side};
 use rzero_arena::matches::{MatchReport, SprtOptions, run_match};
 use rzero_arena::statistics::sprt::SprtStatus;
 use rzero_engine::Game;
 use rzero_games::connect4::Connect4;
 use rzero_games::tictactoe::TicTacToe;
-use support::{fake_engine, match_options};
 
 fn play_ttt(options: &rzero_arena::matches::MatchOptions) -> MatchReport {
     run_match(&TicTacToe::default(), options).unwrap_or_else(|e| panic!("{e}"))

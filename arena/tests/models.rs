@@ -2,15 +2,13 @@
 //! `random` in a short match, and the binaries a user runs play it by default (`play` in the
 //! terminal and over GTP).
 
-use crate::support;
-
+use crate::support::{match_options, play, stderr, stdout};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::matches::run_match;
 use rzero_arena::models::{MODELS, ShippedModel, default_player, strongest, unpack};
 use rzero_arena::players::network::load_network;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::read_meta;
-use support::{match_options, play, stderr, stdout};
 
 /// Loads `model` for `start`'s game and plays it against `random`.
 struct Check(&'static ShippedModel);

@@ -3,11 +3,9 @@
 //! The first line names the opponent: every shipped model with its iteration, the fallback,
 //! checkpoints and other specs. The shipped go7 plays at its own komi.
 
-use crate::support;
-
+use crate::support::{assert_contains, checkpoint, play, stderr, stdout};
 use rzero_arena::models::MODELS;
 use rzero_games::tictactoe::TicTacToe;
-use support::{assert_contains, checkpoint, play, stderr, stdout};
 
 /// The person's lines: a bad move, a hint, an undo, then every column in turn until the game
 /// ends (full columns are refused and the next line tried), then `quit`.

@@ -1,11 +1,9 @@
 //! Connect-four move generation against OEIS A212693: the number of distinct positions after
 //! each number of plies (positions with a completed four are counted, not extended).
 
-use crate::connect4_support;
-
 use std::collections::{HashMap, HashSet};
 
-use connect4_support::data_rows;
+use crate::connect4_support::data_rows;
 use rzero_engine::Game;
 use rzero_games::connect4::Connect4;
 

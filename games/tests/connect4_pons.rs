@@ -1,9 +1,7 @@
 //! The compiled-in copies of Pons' sets are the files in `data/connect4/`, line for line, and a
 //! malformed set is refused with the file and line.
 
-use crate::connect4_support;
-
-use connect4_support::data_path;
+use crate::connect4_support::data_path;
 use rzero_games::connect4::pons::{SETS, parse};
 
 #[test]

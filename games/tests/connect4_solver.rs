@@ -1,9 +1,7 @@
 //! The connect-four solver against Pascal Pons' benchmark sets (exact scores computed by his
 //! solver), and the consistency of `analyze`, `best_actions` and `outcome_actions` with `solve`.
 
-use crate::connect4_support;
-
-use connect4_support::{PonsCase, pons_set};
+use crate::connect4_support::{PonsCase, pons_set};
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 use rand::seq::SliceRandom;

@@ -3,13 +3,11 @@
 //! inside the other colour's wall is dead and its point counts for the wall; two groups sharing a
 //! liberty that neither can fill live in seki.
 
-use crate::go_support;
-
 use std::fs::File;
 use std::io::Read;
 
+use crate::go_support::position;
 use flate2::read::GzDecoder;
-use go_support::position;
 use rzero_engine::{Game, Player};
 use rzero_games::go::{Go, GoConfig, PLAYOUTS};
 use serde_json::Value;

@@ -9,8 +9,6 @@
 //!
 //! Run with `cargo test --release -p rzero-selfplay --test integration checkpoint_fuzz::`.
 
-use crate::fuzz;
-
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
@@ -21,7 +19,7 @@ use rzero_engine::network::checkpoint::{
 use rzero_engine::network::{Batch, NetConfig, NetSize, TrainConfig, Trainer};
 use rzero_games::tictactoe::TicTacToe;
 
-use fuzz::{damaged, noise, snapshot};
+use crate::fuzz::{damaged, noise, snapshot};
 
 /// A checkpoint's three files, saved after one training step so the optimizer has state.
 struct Files {

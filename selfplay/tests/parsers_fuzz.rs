@@ -3,7 +3,6 @@
 //! value, never a panic; a failed read or resume leaves every file as it was.
 
 use crate::common;
-use crate::fuzz;
 
 use proptest::prelude::*;
 use rzero_engine::hash::fnv1a64;
@@ -15,7 +14,7 @@ use rzero_selfplay::replay::{
 use rzero_selfplay::rundir;
 use rzero_selfplay::{Config, GameKind, Overrides};
 
-use fuzz::{damaged, noise, snapshot};
+use crate::fuzz::{damaged, noise, snapshot};
 
 /// A preset's TOML as `selfplay` writes it.
 fn preset_toml(game: GameKind) -> Vec<u8> {

@@ -9,6 +9,7 @@ use std::process::{Child, Command, Output, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use crate::servers::Server;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 use rzero_engine::bot::MinimaxBot;
@@ -23,11 +24,9 @@ use rzero_selfplay::replay::{ChunkSpec, encode_chunk};
 use rzero_selfplay::scaleout::chunk_actor;
 use rzero_selfplay::store::Store;
 use rzero_selfplay::{Config, GameKind};
-use servers::Server;
 use tempfile::TempDir;
 
 use crate::common;
-use crate::servers;
 
 /// The processes of one test at a time: the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());

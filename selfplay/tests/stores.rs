@@ -6,11 +6,9 @@
 use std::sync::{Arc, Barrier, Mutex};
 use std::time::Duration;
 
+use crate::servers::Server;
 use rzero_selfplay::scaleout::Lease;
 use rzero_selfplay::store::{Condition, Conditions, Put, Store};
-use servers::Server;
-
-use crate::servers;
 
 /// One test at a time: each starts a server, and the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
