@@ -72,6 +72,7 @@ pub const MODELS: &[ShippedModel] = &[
     // at 400 sims; c4l's one opening hole closes from about 1,600 sims on (README).
     shipped!("connect4", 7, "connect4", "sims=10000,sym=average"),
     shipped!("go", 7, "go7", "sims=3200"),
+    shipped!("go", 9, "go9", "sims=3200"),
 ];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no

@@ -1,7 +1,7 @@
 //! `play` through a pipe: a whole connect-four game against a seeded fast engine, with a bad
 //! move, an undo and a hint; the transcript echoes the input; the end of the input ends cleanly.
 //! The first line names the opponent: every shipped model with its iteration, the fallback,
-//! checkpoints and other specs. The shipped go7 plays at its own komi.
+//! checkpoints and other specs. The shipped Go models play at their own komi.
 
 use crate::support::{assert_contains, checkpoint, play, stderr, stdout};
 use rzero_arena::models::MODELS;
@@ -117,11 +117,11 @@ fn the_first_line_names_each_shipped_model_with_its_iteration_and_simulations() 
 
 #[test]
 fn the_first_line_names_the_fallback_checkpoints_and_other_players() {
-    // No model ships for 9x9 Go: rollout UCT.
-    let line = first_line(&["--gtp", "--game", "go"]);
+    // No model ships for 8x8 Go: rollout UCT.
+    let line = first_line(&["--gtp", "--game", "go", "--size", "8"]);
     let sims = line
         .strip_prefix("Playing against rollout UCT (")
-        .and_then(|rest| rest.strip_suffix(" simulations a move; no model ships for go 9x9)"));
+        .and_then(|rest| rest.strip_suffix(" simulations a move; no model ships for go 8x8)"));
     assert!(sims.is_some_and(|s| s.parse::<u32>().is_ok()), "{line}");
 
     let dir = tempfile::tempdir().unwrap();
@@ -150,18 +150,20 @@ fn the_first_line_names_the_fallback_checkpoints_and_other_players() {
     }
 }
 
-/// go7 plays at the komi it was trained and measured at, 7x7's fair 9, unless told otherwise;
-/// other players keep the rules' default. An empty board's count is the komi alone.
+/// The shipped Go models play at the komi they were trained and measured at, the board's fair
+/// komi (7x7: 9, 9x9: 7), unless told otherwise; other players keep the rules' default. An empty
+/// board's count is the komi alone.
 #[test]
-fn the_shipped_go7_plays_at_its_own_komi() {
-    let score = |extra: &[&str]| {
-        let mut args = vec!["--gtp", "--game", "go", "--size", "7"];
+fn the_shipped_go_models_play_at_their_own_komi() {
+    let score = |size: &str, extra: &[&str]| {
+        let mut args = vec!["--gtp", "--game", "go", "--size", size];
         args.extend(extra);
         let out = play(&args, "final_score\nquit\n");
         assert!(out.status.success(), "{}", stderr(&out));
         stdout(&out).lines().next().unwrap_or_default().to_string()
     };
-    assert_eq!(score(&[]), "= W+9");
-    assert_eq!(score(&["--komi", "6.5"]), "= W+6.5");
-    assert_eq!(score(&["--player", "random"]), "= W+7.5");
+    assert_eq!(score("7", &[]), "= W+9");
+    assert_eq!(score("9", &[]), "= W+7");
+    assert_eq!(score("7", &["--komi", "6.5"]), "= W+6.5");
+    assert_eq!(score("9", &["--player", "random"]), "= W+7.5");
 }
