@@ -10,15 +10,15 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::Go;
 use rzero_games::tictactoe::TicTacToe;
 
-use crate::budget::Budget;
+use crate::budget::RunBudget;
 use crate::config::{self, Config, ConfigError, GameKind, Overrides};
 use crate::error::Error;
-use crate::iteration::AlphaZeroStep;
+use crate::iteration::AlphaZero;
 use crate::progress::Progress;
 use crate::rundir;
 use crate::scaleout::{self, ActorOptions, LearnerOptions};
 use crate::td0::{self, TdRun};
-use crate::training_loop::{self, Publish, Session};
+use crate::training_loop::{self, Publish, TrainingRun};
 
 /// What `selfplay` was asked to do.
 #[derive(Clone, PartialEq, Debug)]
@@ -72,7 +72,7 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
                 config.hash_hex()
             );
             let state = rundir::initial_state(&config);
-            train(Session { run, config, state }, progress)
+            train(TrainingRun { run, config, state }, progress)
         }
         Command::Resume { dir, overrides } => {
             // ... and before the run's config records it.
@@ -96,12 +96,12 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
                 dir.display(),
                 resumed.state.iteration + 1
             );
-            let session = Session {
+            let training_run = TrainingRun {
                 run: resumed.run,
                 config: resumed.config,
                 state: resumed.state,
             };
-            train(session, progress)
+            train(training_run, progress)
         }
         Command::Td(task) => {
             let scores = td0::run(&task, progress)?;
@@ -154,48 +154,60 @@ pub(crate) fn for_game<J: ForGame>(config: &Config, job: J) -> Result<(), Error>
     }
 }
 
-/// Trains the session's game in this process.
-fn train(session: Session, progress: bool) -> Result<(), Error> {
-    let config = session.config.clone();
-    for_game(&config, SingleProcess { session, progress })
+/// Trains the training_run's game in this process.
+fn train(training_run: TrainingRun, progress: bool) -> Result<(), Error> {
+    let config = training_run.config.clone();
+    for_game(
+        &config,
+        SingleProcess {
+            training_run,
+            progress,
+        },
+    )
 }
 
 /// A single-process run: self-play and training here, nothing shared.
 struct SingleProcess {
-    session: Session,
+    training_run: TrainingRun,
     progress: bool,
 }
 
 impl ForGame for SingleProcess {
     fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
-        let session = self.session;
-        let checkpoint = session.run.state_checkpoint(&session.state)?;
-        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
-        train_step(
+        let training_run = self.training_run;
+        let checkpoint = training_run.run.state_checkpoint(&training_run.state)?;
+        let alphazero = AlphaZero::new(game, &training_run.config, checkpoint.as_deref())?;
+        run_training_loop(
             game,
-            session,
-            step,
+            training_run,
+            alphazero,
             &mut training_loop::Alone,
             self.progress,
         )
     }
 }
 
-/// Trains `session` with `step` until its budget is spent, handing what it writes to
-/// `publish`; says what it did.
-pub(crate) fn train_step<G: Oracle>(
+/// Runs the training loop on `training_run` with `alphazero` until its budget is spent, handing
+/// what it writes to `publish`; says what it did.
+pub(crate) fn run_training_loop<G: Oracle>(
     game: &G,
-    mut session: Session,
-    mut step: AlphaZeroStep<G>,
+    mut training_run: TrainingRun,
+    mut alphazero: AlphaZero<G>,
     publish: &mut dyn Publish,
     visible: bool,
 ) -> Result<(), Error> {
-    let run = &session.config.run;
-    let mut progress = Progress::new(Budget::new(run.iterations, run.hours), visible);
-    let result = training_loop::drive_shared(game, &mut session, &mut step, &mut progress, publish);
+    let run = &training_run.config.run;
+    let mut progress = Progress::new(RunBudget::new(run.iterations, run.hours), visible);
+    let result = training_loop::drive_shared(
+        game,
+        &mut training_run,
+        &mut alphazero,
+        &mut progress,
+        publish,
+    );
     progress.clear();
     let ran = result?;
-    let done = session.state.iteration;
+    let done = training_run.state.iteration;
     if ran == 0 {
         eprintln!(
             "selfplay: nothing to do: the budget is spent ({done} iterations); \

@@ -4,17 +4,17 @@ use rzero_engine::run::RunState;
 
 /// How long a run goes, from its `[run]` section.
 #[derive(Clone, Copy, PartialEq, Debug)]
-pub struct Budget {
+pub struct RunBudget {
     /// Total iterations, if limited.
     pub iterations: Option<u64>,
     /// Total wall seconds, if limited.
     pub seconds: Option<f64>,
 }
 
-impl Budget {
+impl RunBudget {
     /// The budget of `[run]` (0 means unlimited).
-    pub fn new(iterations: u64, hours: f64) -> Budget {
-        Budget {
+    pub fn new(iterations: u64, hours: f64) -> RunBudget {
+        RunBudget {
             iterations: (iterations > 0).then_some(iterations),
             seconds: (hours > 0.0).then_some(hours * 3600.0),
         }
@@ -66,29 +66,29 @@ mod tests {
     fn budget_zero_means_unlimited() {
         let mut state = after(&[1e9]);
         state.iteration = 1_000_000;
-        assert!(!Budget::new(0, 0.0).is_spent(&state));
-        assert!(Budget::new(3, 0.0).is_spent(&after(&[0.0; 3])));
-        assert!(!Budget::new(3, 0.0).is_spent(&after(&[1e9, 1e9])));
-        assert!(Budget::new(0, 1.0).is_spent(&after(&[3600.0])));
+        assert!(!RunBudget::new(0, 0.0).is_spent(&state));
+        assert!(RunBudget::new(3, 0.0).is_spent(&after(&[0.0; 3])));
+        assert!(!RunBudget::new(3, 0.0).is_spent(&after(&[1e9, 1e9])));
+        assert!(RunBudget::new(0, 1.0).is_spent(&after(&[3600.0])));
         // Time already spent with nothing to predict the next iteration from.
         let mut fresh = after(&[]);
         fresh.wall_seconds = 3599.0;
-        assert!(!Budget::new(0, 1.0).is_spent(&fresh));
+        assert!(!RunBudget::new(0, 1.0).is_spent(&fresh));
     }
 
     #[test]
     fn time_budget_skips_an_iteration_that_would_overrun() {
         // 10 iterations of 300 s: an 11th would end at 3,300 s, in time.
-        assert!(!Budget::new(0, 1.0).is_spent(&after(&[300.0; 10])));
+        assert!(!RunBudget::new(0, 1.0).is_spent(&after(&[300.0; 10])));
         // 11 in 3,290 s; a 12th as long as the slowest recent one (300 s) ends at 3,590 s.
         let mut times = vec![300.0; 10];
         times.push(290.0);
-        assert!(!Budget::new(0, 1.0).is_spent(&after(&times)));
+        assert!(!RunBudget::new(0, 1.0).is_spent(&after(&times)));
         // 11 in 3,160 s, the latest 10 of 300 s but one of 440 s: the mean (287 s) would start a
         // 12th, which may take 440 s and end at 3,600 s.
         let mut times = vec![20.0, 300.0, 300.0, 300.0, 440.0];
         times.extend([300.0; 6]);
-        assert!(Budget::new(0, 1.0).is_spent(&after(&times)));
+        assert!(RunBudget::new(0, 1.0).is_spent(&after(&times)));
     }
 
     #[test]
@@ -116,9 +116,9 @@ mod tests {
     #[test]
     fn share_spent_is_the_larger_of_iterations_and_time() {
         let state = after(&[900.0, 900.0]);
-        assert_eq!(Budget::new(0, 0.0).share_spent(&state), 0.0);
-        assert_eq!(Budget::new(8, 0.0).share_spent(&state), 0.25);
-        assert_eq!(Budget::new(0, 1.0).share_spent(&state), 0.5);
-        assert_eq!(Budget::new(0, 0.25).share_spent(&state), 1.0);
+        assert_eq!(RunBudget::new(0, 0.0).share_spent(&state), 0.0);
+        assert_eq!(RunBudget::new(8, 0.0).share_spent(&state), 0.25);
+        assert_eq!(RunBudget::new(0, 1.0).share_spent(&state), 0.5);
+        assert_eq!(RunBudget::new(0, 0.25).share_spent(&state), 1.0);
     }
 }

@@ -5,8 +5,8 @@ use rzero_engine::run::RunDirError;
 use rzero_engine::run::metrics::MetricsError;
 
 use crate::config::ConfigError;
+use crate::iteration::IterationError;
 use crate::replay::ReplayError;
-use crate::step::TrainError;
 
 /// Anything that stops a command.
 #[derive(Debug, thiserror::Error)]
@@ -29,9 +29,9 @@ pub enum Error {
     /// Charts that cannot be drawn.
     #[error(transparent)]
     Plot(#[from] PlotError),
-    /// The training step failed.
+    /// An iteration failed.
     #[error(transparent)]
-    Train(#[from] TrainError),
+    Iteration(#[from] IterationError),
     /// The TD(0) baseline failed.
     #[error(transparent)]
     Td(#[from] crate::td0::TdError),

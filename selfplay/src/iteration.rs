@@ -1,15 +1,18 @@
-//! The AlphaZero step of one iteration: self-play with the search ([`crate::play_games`]),
-//! training the network ([`crate::learn`]), evaluation ([`crate::evaluate`]).
+//! One iteration of the training loop: what the loop hands it ([`IterationContext`]), what it
+//! reports ([`IterationReport`]) and why it fails ([`IterationError`]); the [`Iterate`] trait the
+//! loop drives; and [`AlphaZero`], the real one: self-play with the search
+//! ([`crate::play_games`]), training the network ([`crate::learn`]), evaluation
+//! ([`crate::evaluate`]).
 //!
-//! Everything around it is done by [`crate::training_loop`]: the run directory, the replay window,
-//! chunk files, metrics, checkpoints' names and the `latest` pointer, the budget and the
-//! progress display.
+//! Everything around an iteration is done by [`crate::training_loop`]: the run directory, the
+//! replay window, chunk files, metrics, checkpoints' names and the `latest` pointer, the budget
+//! and the progress display.
 //!
 //! With gating on, self-play keeps using the last accepted network while training goes on from
 //! the newest weights; a resumed run starts self-play from the latest checkpoint.
 
 use std::ops::Range;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
@@ -17,29 +20,145 @@ use rand::Rng;
 use rand::rngs::SmallRng;
 use rzero_engine::network::checkpoint;
 use rzero_engine::network::{
-    EvalOptions, InferenceNet, NetConfig, NetEvaluator, OptimizerKind, SymmetryUse, TrainConfig,
-    Trainer,
+    EvalOptions, InferenceNet, NetConfig, NetError, NetEvaluator, OptimizerKind, SymmetryUse,
+    TrainConfig, Trainer,
 };
 use rzero_engine::oracle::Oracle;
+use rzero_engine::run::RunDir;
 use rzero_engine::run::metrics::IterationMetrics;
-use rzero_engine::{Game, Player, Status};
+use rzero_engine::search::SearchError;
+use rzero_engine::{Game, Player, Status, Symmetry};
 
 use crate::config::{Config, Optimizer};
-use crate::evaluate::{match_score, net_bot, optimal_share};
+use crate::evaluate::{EvalError, match_score, net_bot, optimal_share};
 use crate::learn::{Diagnostics, MeanLosses, diagnose, draw_batch, train_steps};
-use crate::play_games::{PlaySettings, Played, play_games};
+use crate::play_games::{PlaySettings, SelfPlayOutput, play_games};
 use crate::progress::Progress;
-use crate::replay::Sample;
-use crate::seed::Stream;
-use crate::step::{IterationContext, IterationReport, Step, TrainError};
+use crate::replay::{ReplayWindow, Sample, write_chunk};
+use crate::seed::{self, Stream};
 
-fn checkpoint_error(path: &Path) -> impl FnOnce(rzero_engine::network::NetError) -> TrainError {
-    let path = path.to_owned();
-    move |source| TrainError::Checkpoint { path, source }
+/// Why an iteration failed; one line.
+#[derive(Debug, thiserror::Error)]
+pub enum IterationError {
+    /// The network could not be built or trained.
+    #[error("network: {0}")]
+    Network(#[from] NetError),
+    /// The configured device cannot be opened.
+    #[error(transparent)]
+    Device(#[from] rzero_engine::network::DeviceError),
+    /// The evaluation of the network failed.
+    #[error("evaluation: {0}")]
+    Evaluation(#[from] EvalError),
+    /// A search failed.
+    #[error("search: {0}")]
+    Search(#[from] SearchError),
+    /// `IterationContext::store_samples` was called twice in one iteration.
+    #[error("samples of iteration {0} were already stored")]
+    StoredTwice(u64),
+    /// The samples could not be written.
+    #[error(transparent)]
+    Replay(#[from] crate::replay::ReplayError),
+    /// The run's store failed.
+    #[error(transparent)]
+    Store(#[from] crate::store::StoreError),
+    /// A run file could not be written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The network could not be saved or loaded.
+    #[error("{}: {source}", path.display())]
+    Checkpoint {
+        /// The checkpoint directory.
+        path: PathBuf,
+        /// What failed.
+        source: NetError,
+    },
 }
 
-/// The state kept across iterations: the network with its optimizer, and the self-play net.
-pub struct AlphaZeroStep<G: Game> {
+/// What one iteration measured. The training loop fills the timing, cumulative and sample-count fields
+/// of `metrics` itself.
+#[derive(Clone, PartialEq, Debug, Default)]
+pub struct IterationReport {
+    /// Games, outcome split, losses, evaluation scores, ...
+    pub metrics: IterationMetrics,
+    /// Plies played in all games (for the mean game length).
+    pub plies: u64,
+}
+
+/// What the training loop runs each iteration; [`AlphaZero`] is the real one, tests use fakes.
+pub trait Iterate<G: Game> {
+    /// Runs iteration `ctx.iteration`.
+    fn iterate(
+        &mut self,
+        ctx: &mut IterationContext<'_, G>,
+    ) -> Result<IterationReport, IterationError>;
+
+    /// Writes the network into the existing, empty directory `dir`.
+    fn save_checkpoint(&self, dir: &Path) -> Result<(), IterationError>;
+}
+
+/// What one iteration gets from the training loop.
+pub struct IterationContext<'a, G: Game> {
+    /// The initial position of the configured game.
+    pub game: &'a G,
+    /// The run's configuration.
+    pub config: &'a Config,
+    /// This iteration (0-based).
+    pub iteration: u64,
+    /// The share of the run's budget spent before this iteration ([`crate::budget::RunBudget`]).
+    pub budget_share: f64,
+    /// Symmetries for augmentation (empty when `replay.symmetries` is off).
+    pub symmetries: &'a [Symmetry],
+    /// The replay window, already sized for this iteration.
+    pub window: &'a mut ReplayWindow,
+    /// The progress display.
+    pub progress: &'a Progress,
+    /// The latest checkpoint before this iteration, if any.
+    pub previous_checkpoint: Option<&'a Path>,
+    /// Samples the previous iteration added to the window (0 for the first).
+    pub previous_samples: u64,
+    pub(crate) run: &'a RunDir,
+    pub(crate) stored: Option<u64>,
+}
+
+impl<G: Game> IterationContext<'_, G> {
+    /// This iteration's random stream for `stream`: reproducible across resumes.
+    pub fn rng(&self, stream: Stream) -> SmallRng {
+        seed::rng(self.config.run.seed, self.iteration, stream)
+    }
+
+    /// This iteration's learning rate under `[training]`'s schedule.
+    pub fn learning_rate(&self) -> f64 {
+        let training = &self.config.training;
+        training.learning_rate_at(self.iteration, self.budget_share)
+    }
+
+    /// Writes this iteration's samples to its chunk file and adds them to the window. Call once
+    /// per iteration, after self-play and before training.
+    pub fn store_samples(&mut self, samples: Vec<Sample>) -> Result<(), IterationError> {
+        if self.stored.is_some() {
+            return Err(IterationError::StoredTwice(self.iteration));
+        }
+        let path = self.run.chunk_path(self.iteration);
+        write_chunk(&path, self.window.spec(), self.iteration, &samples)?;
+        self.stored = Some(samples.len() as u64);
+        self.window.extend(samples);
+        Ok(())
+    }
+}
+
+fn checkpoint_error(path: &Path) -> impl FnOnce(NetError) -> IterationError {
+    let path = path.to_owned();
+    move |source| IterationError::Checkpoint { path, source }
+}
+
+/// AlphaZero's iterations: the state kept across them, the network with its optimizer and the
+/// self-play net.
+pub struct AlphaZero<G: Game> {
     game: G,
     net_config: NetConfig,
     trainer: Trainer,
@@ -70,7 +189,7 @@ pub trait GameSource<G: Game> {
         &mut self,
         net: &InferenceNet,
         ctx: &IterationContext<'_, G>,
-    ) -> Result<Gathered, TrainError>;
+    ) -> Result<Gathered, IterationError>;
 
     /// Whether training on the window as it was may run beside [`GameSource::gather`].
     fn overlaps(&self, config: &Config) -> bool;
@@ -84,7 +203,7 @@ impl<G: Game> GameSource<G> for LocalPlay {
         &mut self,
         net: &InferenceNet,
         ctx: &IterationContext<'_, G>,
-    ) -> Result<Gathered, TrainError> {
+    ) -> Result<Gathered, IterationError> {
         let config = ctx.config;
         let games = config.selfplay.games_per_iteration as u64;
         let first = ctx.iteration << 32;
@@ -138,14 +257,14 @@ pub(crate) fn train_config(config: &Config, lr: f64) -> TrainConfig {
     }
 }
 
-impl<G: Oracle> AlphaZeroStep<G> {
+impl<G: Oracle> AlphaZero<G> {
     /// A trainer for `game` under `config`, starting from the network in `checkpoint` (the
     /// run's latest), or from a fresh network when there is none.
     pub fn new(
         game: &G,
         config: &Config,
         checkpoint: Option<&Path>,
-    ) -> Result<AlphaZeroStep<G>, TrainError> {
+    ) -> Result<AlphaZero<G>, IterationError> {
         let net_config = net_config(game, config);
         // Each iteration sets its own rate before it trains (`train`).
         let tc = train_config(config, config.training.learning_rate);
@@ -162,7 +281,7 @@ impl<G: Oracle> AlphaZeroStep<G> {
                 (Trainer::on_device(net_config, tc, seed, device)?, 0)
             }
         };
-        Ok(AlphaZeroStep {
+        Ok(AlphaZero {
             game: game.clone(),
             net_config,
             best: trainer.network(),
@@ -174,17 +293,68 @@ impl<G: Oracle> AlphaZeroStep<G> {
     }
 
     /// Takes each iteration's new games from `source` instead of playing them here.
-    pub fn with_source(self, source: Box<dyn GameSource<G>>) -> AlphaZeroStep<G> {
-        AlphaZeroStep { source, ..self }
+    pub fn with_source(self, source: Box<dyn GameSource<G>>) -> AlphaZero<G> {
+        AlphaZero { source, ..self }
     }
 
+    /// Scores the new network against the previous checkpoint, UCT and the solver; applies
+    /// gating to the self-play network.
+    fn evaluate(
+        &mut self,
+        ctx: &IterationContext<'_, G>,
+        metrics: &mut IterationMetrics,
+    ) -> Result<(), IterationError> {
+        let config = ctx.config;
+        let eval = &config.evaluation;
+        let mut rng = ctx.rng(Stream::Evaluation);
+        let net = self.trainer.network();
+        let search = PlaySettings::new(&config.search).cheap;
+        let sims = config.search.simulations;
+        let bot = |n: InferenceNet| net_bot(n, ctx.game, search, sims);
+        let games = eval.games;
+        if let Some(dir) = ctx.previous_checkpoint {
+            let (old, _) = checkpoint::load(dir, ctx.game, &self.net_config, net.device())
+                .map_err(checkpoint_error(dir))?;
+            let old = InferenceNet::from_net(&old, net.device());
+            let (mut new_bot, mut old_bot) = (bot(net.clone())?, bot(old)?);
+            let score = match_score(ctx.game, &mut new_bot, &mut old_bot, games, &mut rng)?;
+            metrics.score_vs_previous = Some(score);
+        }
+        if eval.uct_simulations > 0 {
+            let mut uct =
+                rzero_engine::bot::MctsBot::uct(eval.uct_simulations as u32, rng.random())?;
+            let mut new_bot = bot(net.clone())?;
+            let score = match_score(ctx.game, &mut new_bot, &mut uct, games, &mut rng)?;
+            metrics.score_vs_uct = Some(score);
+        }
+        if eval.solver_positions {
+            match optimal_share(ctx.game, &net, &mut rng) {
+                Ok(share) => metrics.solver_optimal_share = share,
+                Err(why) => ctx.progress.println(&format!("selfplay: warning: {why}")),
+            }
+        }
+        let accepted = match (eval.gating, metrics.score_vs_previous) {
+            (true, Some(score)) => score >= eval.gating_threshold,
+            _ => true,
+        };
+        if eval.gating {
+            metrics.accepted = Some(accepted);
+        }
+        if accepted {
+            self.best = net;
+        }
+        Ok(())
+    }
+}
+
+impl<G: Oracle> Iterate<G> for AlphaZero<G> {
     /// Runs one iteration: self-play, training on the window with the new games, evaluation.
     /// With `selfplay.overlap_training`, training on the window as it was runs beside
     /// self-play, and the new games join the window afterwards.
-    pub fn run_iteration(
+    fn iterate(
         &mut self,
         ctx: &mut IterationContext<'_, G>,
-    ) -> Result<IterationReport, TrainError> {
+    ) -> Result<IterationReport, IterationError> {
         self.iteration = ctx.iteration;
         let (gathered, trained) = if self.source.overlaps(ctx.config) {
             let steps = ctx.config.training.steps_for(ctx.previous_samples as usize);
@@ -227,57 +397,8 @@ impl<G: Oracle> AlphaZeroStep<G> {
         Ok(IterationReport { metrics, plies })
     }
 
-    /// Scores the new network against the previous checkpoint, UCT and the solver; applies
-    /// gating to the self-play network.
-    fn evaluate(
-        &mut self,
-        ctx: &IterationContext<'_, G>,
-        metrics: &mut IterationMetrics,
-    ) -> Result<(), TrainError> {
-        let config = ctx.config;
-        let eval = &config.evaluation;
-        let mut rng = ctx.rng(Stream::Evaluation);
-        let net = self.trainer.network();
-        let search = PlaySettings::new(&config.search).cheap;
-        let sims = config.search.simulations;
-        let bot = |n: InferenceNet| net_bot(n, ctx.game, search, sims);
-        let games = eval.games;
-        if let Some(dir) = ctx.previous_checkpoint {
-            let (old, _) = checkpoint::load(dir, ctx.game, &self.net_config, net.device())
-                .map_err(checkpoint_error(dir))?;
-            let old = InferenceNet::from_net(&old, net.device());
-            let (mut new_bot, mut old_bot) = (bot(net.clone())?, bot(old)?);
-            let score = match_score(ctx.game, &mut new_bot, &mut old_bot, games, &mut rng)?;
-            metrics.score_vs_previous = Some(score);
-        }
-        if eval.uct_simulations > 0 {
-            let mut uct =
-                rzero_engine::bot::MctsBot::uct(eval.uct_simulations as u32, rng.random())?;
-            let mut new_bot = bot(net.clone())?;
-            let score = match_score(ctx.game, &mut new_bot, &mut uct, games, &mut rng)?;
-            metrics.score_vs_uct = Some(score);
-        }
-        if eval.solver_positions {
-            match optimal_share(ctx.game, &net, &mut rng) {
-                Ok(share) => metrics.solver_optimal_share = share,
-                Err(why) => ctx.progress.println(&format!("selfplay: warning: {why}")),
-            }
-        }
-        let accepted = match (eval.gating, metrics.score_vs_previous) {
-            (true, Some(score)) => score >= eval.gating_threshold,
-            _ => true,
-        };
-        if eval.gating {
-            metrics.accepted = Some(accepted);
-        }
-        if accepted {
-            self.best = net;
-        }
-        Ok(())
-    }
-
     /// Writes the current network into the (existing, empty) directory `dir`.
-    pub fn save_checkpoint(&self, dir: &Path) -> Result<(), TrainError> {
+    fn save_checkpoint(&self, dir: &Path) -> Result<(), IterationError> {
         self.trainer
             .save_checkpoint(dir, &self.game, self.iteration, self.config_hash.clone())
             .map_err(checkpoint_error(dir))
@@ -293,7 +414,7 @@ pub(crate) fn play_batch<G: Game>(
     rng: &mut SmallRng,
     ids: Range<u64>,
     progress: &Progress,
-) -> Result<(Played, f64), TrainError> {
+) -> Result<(SelfPlayOutput, f64), IterationError> {
     let started = Instant::now();
     let evaluators = (0..config.selfplay.threads.max(1))
         .map(|_| {
@@ -354,7 +475,7 @@ fn train<G: Game>(
     trainer: &mut Trainer,
     ctx: &IterationContext<'_, G>,
     steps: usize,
-) -> Result<Trained, TrainError> {
+) -> Result<Trained, IterationError> {
     let started = Instant::now();
     let training = &ctx.config.training;
     let learning_rate = ctx.learning_rate();
@@ -376,7 +497,7 @@ fn train<G: Game>(
 }
 
 /// The game counts, outcome split and self-play throughput of `played`.
-fn game_metrics(played: &Played, config: &Config, seconds: f64) -> IterationMetrics {
+fn game_metrics(played: &SelfPlayOutput, config: &Config, seconds: f64) -> IterationMetrics {
     let count = |s: Status| played.games.iter().filter(|g| g.status == s).count() as u64;
     let stats = played.stats;
     let busy = seconds * config.selfplay.threads.max(1) as f64;
@@ -389,18 +510,5 @@ fn game_metrics(played: &Played, config: &Config, seconds: f64) -> IterationMetr
         mean_batch_size: stats.mean_batch(),
         forward_share: (busy > 0.0).then(|| stats.time.as_secs_f64() / busy),
         ..IterationMetrics::default()
-    }
-}
-
-impl<G: Oracle> Step<G> for AlphaZeroStep<G> {
-    fn run_iteration(
-        &mut self,
-        ctx: &mut IterationContext<'_, G>,
-    ) -> Result<IterationReport, TrainError> {
-        AlphaZeroStep::run_iteration(self, ctx)
-    }
-
-    fn save_checkpoint(&self, dir: &Path) -> Result<(), TrainError> {
-        AlphaZeroStep::save_checkpoint(self, dir)
     }
 }

@@ -6,7 +6,7 @@ use rzero_engine::Symmetry;
 use rzero_engine::network::{Batch, InferenceNet, NetError, Trainer};
 
 use crate::config::TrainingSection;
-use crate::replay::{self, ReplayWindow};
+use crate::replay::ReplayWindow;
 
 /// Mean losses of an iteration's steps.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -32,26 +32,16 @@ pub struct Diagnostics {
     pub value_accuracy: f64,
 }
 
-/// A network batch of `batch` drawn from `window`; `None` when the window is empty.
+/// A batch of `training.batch_size` drawn from `window`, with `training`'s value targets;
+/// `None` when the window is empty.
 pub fn draw_batch(
     window: &ReplayWindow,
     rng: &mut SmallRng,
     training: &TrainingSection,
     symmetries: &[Symmetry],
 ) -> Option<Batch> {
-    let b = window.sample_batch(rng, training.batch_size, symmetries)?;
-    Some(to_net_batch(b, training))
-}
-
-fn to_net_batch(b: replay::Batch, training: &TrainingSection) -> Batch {
-    Batch {
-        value: b.value_targets(|z, v| training.value_target(z, v)),
-        inputs: b.planes,
-        policy: b.policies,
-        mask: b.masks,
-        ownership: b.ownership,
-        score: b.score,
-    }
+    let target = |z, root_value| training.value_target(z, root_value);
+    window.sample_batch(rng, training.batch_size, symmetries, target)
 }
 
 /// Runs `steps` gradient steps, calling `report` with the running means; `None` for no step.

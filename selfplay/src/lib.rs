@@ -6,12 +6,12 @@
 //! - [`progress`]: the terminal progress display of a run;
 //! - [`seed`]: reproducible random streams;
 //! - [`budget`]: how long a run goes and how much of it is spent;
-//! - [`step`]: one iteration's step as the loop sees it (context, report, error);
+//! - [`iteration`]: one iteration as the training loop sees it (context, report, error), and
+//!   AlphaZero's, built on [`play_games`] (batched self-play, with [`fork`]s of earlier games),
+//!   [`learn`] (gradient steps), [`evaluate`] (matches, solved positions) and [`timed`] (network
+//!   time);
 //! - [`training_loop`]: the loop of iterations and its bookkeeping (state, chunks, metrics,
 //!   checkpoints);
-//! - [`iteration`]: the AlphaZero step of one iteration, built on [`play_games`] (batched
-//!   self-play, with [`fork`]s of earlier games), [`learn`] (gradient steps), [`evaluate`]
-//!   (matches, solved positions) and [`timed`] (network time);
 //! - [`td0`]: the tabular TD(0) baseline (`selfplay td0`);
 //! - [`scaleout`]: a run shared by machines, `selfplay learner` and `selfplay actor`, over a
 //!   [`store`] addressed by URL (a folder or S3);
@@ -31,7 +31,6 @@ pub mod replay;
 pub mod rundir;
 pub mod scaleout;
 pub mod seed;
-pub mod step;
 pub mod store;
 pub mod td0;
 pub mod timed;

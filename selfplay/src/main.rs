@@ -1,7 +1,7 @@
 //! `selfplay`: trains an AlphaZero network by self-play.
 //!
 //! ```text
-//! selfplay --game <tictactoe|connect4|go> [--size N] [--komi K] --out RUN_DIR
+//! selfplay start --game <tictactoe|connect4|go> [--size N] [--komi K] --out RUN_DIR
 //!          [--config FILE.toml] [--iterations N | --hours H] [--threads T] [--seed S]
 //!          [--device DEVICE]
 //! selfplay resume RUN_DIR [--iterations N | --hours H] [--threads T] [--device DEVICE]
@@ -11,6 +11,8 @@
 //!          [--lease-seconds S]
 //! selfplay actor --run URL [--id NAME] [--games N] [--chunks N] [--threads T] [--cache DIR]
 //! ```
+//!
+//! `selfplay --game ... --out RUN_DIR`, with no subcommand, is shorthand for `selfplay start`.
 //!
 //! A URL is a folder (a path or `file://`), `s3://bucket/prefix`, `gs://bucket/prefix` or
 //! `az://container/prefix`; endpoints and credentials come from the `AWS_*`, `GOOGLE_*` and
@@ -32,12 +34,13 @@ use rzero_selfplay::td0::TdRun;
 use rzero_selfplay::{GameKind, Overrides};
 
 /// Trains an AlphaZero network by self-play, in a run directory that can be resumed. Without a
-/// subcommand it starts a run.
+/// subcommand, the flags are `start`'s: `selfplay --game G --out RUN_DIR` starts a run.
 #[derive(Parser, Debug)]
 #[command(name = "selfplay", version, args_conflicts_with_subcommands = true)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Sub>,
+    /// `start`'s flags, given without the subcommand.
     #[command(flatten)]
     start: StartArgs,
 }
@@ -93,6 +96,8 @@ struct BudgetArgs {
 
 #[derive(Subcommand, Debug)]
 enum Sub {
+    /// Create a run in RUN_DIR and train it (the default: the subcommand may be left out).
+    Start(StartArgs),
     /// Continue the run in RUN_DIR (its game, size, komi and seed are the run's).
     Resume {
         /// The run directory.
@@ -179,6 +184,7 @@ fn main() -> ExitCode {
 fn command(cli: Cli) -> Result<Command, String> {
     match cli.command {
         None => start_command(cli.start),
+        Some(Sub::Start(start)) => start_command(start),
         Some(Sub::Resume { dir, budget }) => Ok(Command::Resume {
             dir,
             overrides: budget.overrides(),

@@ -89,7 +89,7 @@ impl PlaySettings {
 
 /// One finished self-play game.
 #[derive(Clone, Debug, PartialEq)]
-pub struct GameRecord {
+pub struct SelfPlayGame {
     /// The game's id (unique within the run).
     pub id: u64,
     /// Its recorded positions, in play order, with `z` filled in.
@@ -102,9 +102,9 @@ pub struct GameRecord {
 
 /// What a batch of self-play produced.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Played {
+pub struct SelfPlayOutput {
     /// The games, by id.
-    pub games: Vec<GameRecord>,
+    pub games: Vec<SelfPlayGame>,
     /// The evaluators' tallies, summed over threads.
     pub stats: EvalStats,
 }
@@ -161,7 +161,7 @@ pub fn play_games<G, E>(
     evaluators: Vec<E>,
     seed: u64,
     on_game: &(dyn Fn(usize) + Sync),
-) -> Result<Played, SearchError>
+) -> Result<SelfPlayOutput, SearchError>
 where
     G: Game,
     E: Evaluator<G> + Send,
@@ -176,7 +176,7 @@ where
         .enumerate()
         .map(|(t, e)| (share(t as u64), seeds.random(), e))
         .collect();
-    let results: Vec<Result<(Vec<GameRecord>, EvalStats), SearchError>> = if jobs.len() == 1 {
+    let results: Vec<Result<(Vec<SelfPlayGame>, EvalStats), SearchError>> = if jobs.len() == 1 {
         jobs.into_iter()
             .map(|(r, s, e)| play_thread(game, settings, r, per_thread, e, s, on_game))
             .collect()
@@ -194,7 +194,7 @@ where
                 .collect()
         })
     };
-    let mut played = Played::default();
+    let mut played = SelfPlayOutput::default();
     for result in results {
         let (games, stats) = result?;
         played.games.extend(games);
@@ -212,7 +212,7 @@ fn play_thread<G: Game, E: Evaluator<G>>(
     evaluator: E,
     seed: u64,
     on_game: &(dyn Fn(usize) + Sync),
-) -> Result<(Vec<GameRecord>, EvalStats), SearchError> {
+) -> Result<(Vec<SelfPlayGame>, EvalStats), SearchError> {
     let mut evaluator = Timed::new(evaluator);
     let mut rng = SmallRng::seed_from_u64(seed);
     let mut next = ids.clone();
@@ -297,7 +297,7 @@ fn play_move<G: Game>(
     slot: &mut Slot<G>,
     forking: bool,
     rng: &mut SmallRng,
-) -> Result<Option<GameRecord>, SearchError> {
+) -> Result<Option<SelfPlayGame>, SearchError> {
     let result = search.result()?;
     if forking {
         slot.fork.offer(search.root(), result.action, rng);
@@ -330,7 +330,7 @@ fn play_move<G: Game>(
             sample
         })
         .collect();
-    Ok(Some(GameRecord {
+    Ok(Some(SelfPlayGame {
         id: slot.id,
         samples,
         plies: slot.plies,

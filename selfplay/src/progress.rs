@@ -8,20 +8,20 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use rzero_engine::report::progress::{style, target};
 use rzero_engine::run::metrics::IterationMetrics;
 
-use crate::budget::Budget;
+use crate::budget::RunBudget;
 
 /// The progress bars of a run.
 pub struct Progress {
     multi: MultiProgress,
     run: ProgressBar,
     games: ProgressBar,
-    budget: Budget,
+    budget: RunBudget,
     iteration_start: Instant,
 }
 
 impl Progress {
     /// Bars on stderr (drawn only on a terminal), or hidden ones.
-    pub fn new(budget: Budget, visible: bool) -> Progress {
+    pub fn new(budget: RunBudget, visible: bool) -> Progress {
         let multi = MultiProgress::with_draw_target(target(visible));
         let run = multi.add(ProgressBar::new(0));
         run.set_style(run_style(&budget));
@@ -106,7 +106,7 @@ impl Progress {
     }
 }
 
-fn run_style(budget: &Budget) -> ProgressStyle {
+fn run_style(budget: &RunBudget) -> ProgressStyle {
     match (budget.iterations, budget.seconds) {
         (Some(_), _) => style("{prefix} [{bar:30.cyan/blue}] {pos}/{len} ETA {eta}  {msg}"),
         (None, Some(_)) => style("{prefix} [{bar:30.cyan/blue}]  {msg}"),

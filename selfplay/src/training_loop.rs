@@ -1,7 +1,6 @@
-//! The training loop: iterations of a [`Step`] (the AlphaZero one is [`crate::iteration`]) and
-//! their bookkeeping:
-//! the budget, the replay window (rebuilt on resume), chunk files, metrics, checkpoints and the
-//! run state.
+//! The training loop: iterations of an [`Iterate`] (the AlphaZero one is
+//! [`crate::iteration::AlphaZero`]) and their bookkeeping: the budget, the replay window (rebuilt
+//! on resume), chunk files, metrics, checkpoints and the run state.
 //!
 //! The state on disk always describes the latest checkpoint: metrics are appended first, then the
 //! checkpoint is written and `latest` and `state.json` are moved to it. A run killed in between
@@ -15,14 +14,14 @@ use rzero_engine::Game;
 use rzero_engine::run::{RunDir, RunState, checkpoint_name, metrics};
 
 use crate::Config;
-use crate::budget::Budget;
+use crate::budget::RunBudget;
 use crate::error::Error;
+use crate::iteration::{Iterate, IterationContext, IterationReport};
 use crate::progress::Progress;
 use crate::replay::{ChunkSpec, ReplayWindow, read_header};
-use crate::step::{IterationContext, IterationReport, Step};
 
 /// A run being trained: its directory, configuration and state.
-pub struct Session {
+pub struct TrainingRun {
     /// The run directory.
     pub run: RunDir,
     /// The effective configuration.
@@ -65,27 +64,27 @@ impl Publish for Alone {
     }
 }
 
-/// Runs iterations of `step` on `game` until the budget is spent; returns how many ran.
+/// Runs `iterations` on `game` until the budget is spent; returns how many ran.
 /// Warnings (skipped replay chunks) go to `progress`.
-pub fn drive<G: Game, S: Step<G>>(
+pub fn drive<G: Game, I: Iterate<G>>(
     game: &G,
-    session: &mut Session,
-    step: &mut S,
+    training_run: &mut TrainingRun,
+    iterations: &mut I,
     progress: &mut Progress,
 ) -> Result<u64, Error> {
-    drive_shared(game, session, step, progress, &mut Alone)
+    drive_shared(game, training_run, iterations, progress, &mut Alone)
 }
 
 /// [`drive`], handing everything written to `publish`.
-pub fn drive_shared<G: Game, S: Step<G>>(
+pub fn drive_shared<G: Game, I: Iterate<G>>(
     game: &G,
-    session: &mut Session,
-    step: &mut S,
+    training_run: &mut TrainingRun,
+    iterations: &mut I,
     progress: &mut Progress,
     publish: &mut dyn Publish,
 ) -> Result<u64, Error> {
-    let Session { run, config, state } = session;
-    let budget = Budget::new(config.run.iterations, config.run.hours);
+    let TrainingRun { run, config, state } = training_run;
+    let budget = RunBudget::new(config.run.iterations, config.run.hours);
     let symmetries = if config.replay.symmetries {
         game.symmetries()
     } else {
@@ -123,7 +122,7 @@ pub fn drive_shared<G: Game, S: Step<G>>(
             run,
             stored: None,
         };
-        let report = step.run_iteration(&mut ctx)?;
+        let report = iterations.iterate(&mut ctx)?;
         if ctx.stored.is_some() {
             publish.publish(run, Written::Chunk(i))?;
         }
@@ -136,7 +135,7 @@ pub fn drive_shared<G: Game, S: Step<G>>(
         publish.publish(run, Written::Metrics)?;
         let last = budget.is_spent(state);
         if last || config.training.is_checkpoint(i) || publish.checkpoint_every_iteration() {
-            previous = Some(checkpoint(run, step, state, i)?);
+            previous = Some(checkpoint(run, iterations, state, i)?);
             publish.publish(run, Written::Checkpoint(i))?;
         }
         progress.finish_iteration(&record);
@@ -204,16 +203,16 @@ fn chain_elo(state: &mut RunState, record: &mut metrics::IterationMetrics) {
 }
 
 /// Saves the network of iteration `i` and moves `latest` and `state.json` to it.
-fn checkpoint<G: Game, S: Step<G>>(
+fn checkpoint<G: Game, I: Iterate<G>>(
     run: &RunDir,
-    step: &S,
+    iterations: &I,
     state: &mut RunState,
     i: u64,
 ) -> Result<PathBuf, Error> {
     let dir = run.checkpoint_dir(i);
     // Anything there was left by an attempt at this iteration that died before `latest` named it.
     fresh_dir(&dir)?;
-    step.save_checkpoint(&dir)?;
+    iterations.save_checkpoint(&dir)?;
     run.set_latest(i)?;
     state.checkpoint = Some(checkpoint_name(i));
     run.write_state(state)?;

@@ -40,6 +40,7 @@ fn bad_flags_are_one_line_and_exit_2() {
     assert_eq!(fails_with(&["--bogus"], "--bogus"), 2);
     assert_eq!(fails_with(&["--game", "chess", "--out", "x"], "chess"), 2);
     assert_eq!(fails_with(&[], "--out RUN_DIR"), 2);
+    assert_eq!(fails_with(&["start"], "--out RUN_DIR"), 2);
     let both = [
         "--game",
         "go",
@@ -75,6 +76,8 @@ fn a_run_is_created_once_then_resumed() {
     assert_eq!(code, 0, "{stderr}");
     assert!(run.join("config.toml").is_file() && run.join("state.json").is_file());
     fails_with(&start, "selfplay resume");
+    // `start` named is the same command as the shorthand.
+    fails_with(&[&["start"][..], &start].concat(), "selfplay resume");
     // What a run is cannot be given on resuming.
     fails_with(&["resume", path(&run), "--game", "go"], "--game");
     let (code, stderr) = selfplay(&["resume", path(&run)]);

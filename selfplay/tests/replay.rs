@@ -19,6 +19,11 @@ fn ttt_spec() -> ChunkSpec {
     ChunkSpec::of(&TicTacToe::default())
 }
 
+/// The value target that is the game's outcome, so a batch shows which samples it drew.
+fn outcome(z: f32, _root_value: f32) -> f32 {
+    z
+}
+
 fn id_sample(id: u64) -> Sample {
     let game = TicTacToe::default();
     common::sample_of(&game, 0.0, id)
@@ -199,26 +204,31 @@ fn sampling_is_seeded_and_uniform() {
     window.extend((0..10).map(id_sample));
     let draw = |seed| {
         let batch = window
-            .sample_batch(&mut SmallRng::seed_from_u64(seed), 64, &[])
+            .sample_batch(&mut SmallRng::seed_from_u64(seed), 64, &[], outcome)
             .unwrap();
-        batch.z.len()
+        batch.len()
     };
     assert_eq!(draw(1), 64);
     let mut window = ReplayWindow::new(ttt_spec(), 10);
     // Mark each sample by its outcome so the batch shows which one was drawn.
     window.extend((0..10).map(|i| common::sample_of(&TicTacToe::default(), i as f32, i)));
-    let batch_of = |seed| window.sample_batch(&mut SmallRng::seed_from_u64(seed), 20_000, &[]);
+    let batch_of =
+        |seed| window.sample_batch(&mut SmallRng::seed_from_u64(seed), 20_000, &[], outcome);
     let batch = batch_of(7).unwrap();
-    assert_eq!(batch.z, batch_of(7).unwrap().z, "same seed, same batch");
+    assert_eq!(
+        batch.value,
+        batch_of(7).unwrap().value,
+        "same seed, same batch"
+    );
     let mut counts = [0usize; 10];
-    for &z in &batch.z {
+    for &z in &batch.value {
         counts[z as usize] += 1;
     }
     // Expected 2,000 each, standard deviation ~42: allow 5 deviations.
     assert!(counts.iter().all(|&c| c.abs_diff(2000) < 210), "{counts:?}");
     assert!(
         ReplayWindow::new(ttt_spec(), 3)
-            .sample_batch(&mut SmallRng::seed_from_u64(0), 4, &[])
+            .sample_batch(&mut SmallRng::seed_from_u64(0), 4, &[], outcome)
             .is_none()
     );
 }
@@ -264,22 +274,17 @@ fn check_augmentation_against_rules<G: Game>(start: &G, plies: usize) {
             expected.policy = one_hot(image.num_actions(), sym.action(chosen));
             let rng = &mut SmallRng::seed_from_u64(seed);
             let batch = window
-                .sample_batch(rng, 1, std::slice::from_ref(sym))
+                .sample_batch(rng, 1, std::slice::from_ref(sym), outcome)
                 .unwrap();
             assert_eq!(
-                batch.planes,
+                batch.inputs,
                 expected.planes(),
                 "{} planes, seed {seed}",
                 G::NAME
             );
+            assert_eq!(batch.mask, expected.mask(), "{} mask, seed {seed}", G::NAME);
             assert_eq!(
-                batch.masks,
-                expected.mask(),
-                "{} mask, seed {seed}",
-                G::NAME
-            );
-            assert_eq!(
-                batch.policies,
+                batch.policy,
                 expected.policy,
                 "{} policy, seed {seed}",
                 G::NAME
@@ -327,12 +332,12 @@ fn augmentation_keeps_a_marked_cell_and_its_policy_together() {
         let mut window = ReplayWindow::new(spec.clone(), 1);
         window.extend([sample]);
         let rng = &mut SmallRng::seed_from_u64(cell as u64);
-        let batch = window.sample_batch(rng, 64, &symmetries).unwrap();
+        let batch = window.sample_batch(rng, 64, &symmetries, outcome).unwrap();
         for i in 0..64 {
-            let plane = &batch.planes[i * 2 * n * n..i * 2 * n * n + n * n];
+            let plane = &batch.inputs[i * 2 * n * n..i * 2 * n * n + n * n];
             let marked = plane.iter().position(|&x| x == 1.0).unwrap();
-            let policy = &batch.policies[i * actions..(i + 1) * actions];
-            let mask = &batch.masks[i * actions..(i + 1) * actions];
+            let policy = &batch.policy[i * actions..(i + 1) * actions];
+            let mask = &batch.mask[i * actions..(i + 1) * actions];
             assert_eq!(policy.iter().position(|&p| p == 1.0), Some(marked));
             assert_eq!(mask.iter().position(|&m| !m), Some(marked));
             assert_eq!(policy[n * n], 0.0, "pass stays pass");

@@ -9,7 +9,7 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::{Go, GoConfig};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_selfplay::config::{SearchKind, SearchSection};
-use rzero_selfplay::play_games::{GameRecord, PlaySettings, play_games};
+use rzero_selfplay::play_games::{PlaySettings, SelfPlayGame, play_games};
 use rzero_selfplay::{Config, GameKind};
 
 fn search_section(kind: SearchKind, full_fraction: f64) -> SearchSection {
@@ -29,7 +29,7 @@ fn play<G: Game, E: Evaluator<G> + Send>(
     section: &SearchSection,
     evaluators: Vec<E>,
     games: u64,
-) -> Vec<GameRecord> {
+) -> Vec<SelfPlayGame> {
     let settings = PlaySettings::new(section);
     let played = play_games(
         game,
@@ -47,7 +47,7 @@ fn play<G: Game, E: Evaluator<G> + Send>(
 }
 
 /// Checks every sample of `records` against the game's rules.
-fn check<G: Game>(game: &G, records: &[GameRecord], all_recorded: bool) {
+fn check<G: Game>(game: &G, records: &[SelfPlayGame], all_recorded: bool) {
     let mut recorded = 0;
     let mut plies = 0;
     for record in records {
@@ -225,7 +225,7 @@ fn forks_start_from_an_earlier_game_with_another_move() {
     assert_eq!(records, again, "forks are reproducible");
     // Without random openings every fresh game starts at ply 0; a fork starts one move after a
     // position of an earlier game (all moves are recorded), with a move that game did not play.
-    let forked: Vec<&GameRecord> = records.iter().filter(|r| r.samples[0].ply > 0).collect();
+    let forked: Vec<&SelfPlayGame> = records.iter().filter(|r| r.samples[0].ply > 0).collect();
     assert!(forked.len() >= 8, "{} forks of 40 games", forked.len());
     for fork in forked {
         let first = &fork.samples[0];

@@ -87,7 +87,7 @@ pub enum ReplayError {
         /// The file.
         path: PathBuf,
         /// What is wrong.
-        reason: String,
+        reason: Corruption,
     },
     /// The chunk holds samples of another game or encoding.
     #[error("{}: replay chunk is for {found}, expected {expected}", path.display())]
@@ -111,6 +111,48 @@ pub enum ReplayError {
         /// The spec, described.
         spec: String,
     },
+}
+
+/// What is wrong with a chunk that cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum Corruption {
+    /// The file does not start with the magic.
+    #[error("not a replay chunk (no RZREPLAY magic)")]
+    NoMagic,
+    /// The header's length field claims more than there is (or than a header may hold).
+    #[error("truncated header ({0} bytes announced)")]
+    TruncatedHeader(usize),
+    /// A format this build does not read.
+    #[error("format {0} (this build reads 1 to {CHUNK_FORMAT})")]
+    Format(u32),
+    /// The payload's length is not the header's.
+    #[error("truncated: {found} payload bytes, header says {announced}")]
+    TruncatedPayload {
+        /// Bytes after the header.
+        found: usize,
+        /// The header's `payload_len`.
+        announced: u64,
+    },
+    /// The payload's checksum is not the header's.
+    #[error("checksum mismatch (damaged file)")]
+    Checksum,
+    /// The payload holds another number of samples than the header says.
+    #[error("{found} samples, header says {announced}")]
+    SampleCount {
+        /// Samples decoded.
+        found: usize,
+        /// The header's `samples`.
+        announced: u64,
+    },
+    /// The header or payload is not bincode of the expected type.
+    #[error("undecodable: {0}")]
+    Undecodable(bincode::error::DecodeError),
+    /// Bytes left over after the header or payload.
+    #[error("{0} trailing bytes")]
+    TrailingBytes(usize),
+    /// A decoded sample does not fit the header's shape.
+    #[error("sample {0} does not match the header's shape")]
+    SampleShape(usize),
 }
 
 /// A chunk read back.
@@ -180,7 +222,7 @@ pub fn read_chunk(path: &Path, spec: &ChunkSpec) -> Result<Chunk, ReplayError> {
 /// Decodes the bytes of a chunk and checks them against `spec`, their length and checksum;
 /// errors name `path` (the file or object they came from).
 pub fn decode_chunk(bytes: &[u8], spec: &ChunkSpec, path: &Path) -> Result<Chunk, ReplayError> {
-    let corrupt = |reason: String| ReplayError::Corrupt {
+    let corrupt = |reason: Corruption| ReplayError::Corrupt {
         path: path.to_owned(),
         reason,
     };
@@ -197,9 +239,7 @@ pub fn decode_chunk(bytes: &[u8], spec: &ChunkSpec, path: &Path) -> Result<Chunk
         .iter()
         .position(|s| !spec.fits(s) || !s.is_well_formed())
     {
-        return Err(corrupt(format!(
-            "sample {i} does not match the header's shape"
-        )));
+        return Err(corrupt(Corruption::SampleShape(i)));
     }
     Ok(Chunk { header, samples })
 }
@@ -219,36 +259,32 @@ pub fn read_header(path: &Path) -> Result<ChunkHeader, ReplayError> {
 }
 
 /// Splits a chunk into its checked header and its payload.
-fn split(bytes: &[u8]) -> Result<(ChunkHeader, &[u8]), String> {
+fn split(bytes: &[u8]) -> Result<(ChunkHeader, &[u8]), Corruption> {
     if bytes.len() < 12 || &bytes[..8] != MAGIC {
-        return Err("not a replay chunk (no RZREPLAY magic)".into());
+        return Err(Corruption::NoMagic);
     }
     let header_len = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as usize;
     let rest = &bytes[12..];
     if header_len > MAX_HEADER || header_len > rest.len() {
-        return Err(format!("truncated header ({header_len} bytes announced)"));
+        return Err(Corruption::TruncatedHeader(header_len));
     }
     let header: ChunkHeader = decode::<_, MAX_HEADER>(&rest[..header_len])?;
     if !(1..=CHUNK_FORMAT).contains(&header.format) {
-        return Err(format!(
-            "format {} (this build reads 1 to {CHUNK_FORMAT})",
-            header.format
-        ));
+        return Err(Corruption::Format(header.format));
     }
     let payload = &rest[header_len..];
     if payload.len() as u64 != header.payload_len {
-        return Err(format!(
-            "truncated: {} payload bytes, header says {}",
-            payload.len(),
-            header.payload_len
-        ));
+        return Err(Corruption::TruncatedPayload {
+            found: payload.len(),
+            announced: header.payload_len,
+        });
     }
     Ok((header, payload))
 }
 
-fn decode_payload(header: &ChunkHeader, payload: &[u8]) -> Result<Vec<Sample>, String> {
+fn decode_payload(header: &ChunkHeader, payload: &[u8]) -> Result<Vec<Sample>, Corruption> {
     if fnv1a64(payload) != header.checksum {
-        return Err("checksum mismatch (damaged file)".into());
+        return Err(Corruption::Checksum);
     }
     let samples: Vec<Sample> = if header.format == 1 {
         let old: Vec<SampleV1> = decode::<_, MAX_PAYLOAD>(payload)?;
@@ -257,11 +293,10 @@ fn decode_payload(header: &ChunkHeader, payload: &[u8]) -> Result<Vec<Sample>, S
         decode::<_, MAX_PAYLOAD>(payload)?
     };
     if samples.len() as u64 != header.samples {
-        return Err(format!(
-            "{} samples, header says {}",
-            samples.len(),
-            header.samples
-        ));
+        return Err(Corruption::SampleCount {
+            found: samples.len(),
+            announced: header.samples,
+        });
     }
     Ok(samples)
 }
@@ -273,12 +308,14 @@ fn encode<T: Serialize>(value: &T) -> Vec<u8> {
 
 /// Decodes a whole slice. The limit makes a damaged length field fail cleanly instead of asking
 /// for a huge allocation.
-fn decode<T: serde::de::DeserializeOwned, const LIMIT: usize>(bytes: &[u8]) -> Result<T, String> {
+fn decode<T: serde::de::DeserializeOwned, const LIMIT: usize>(
+    bytes: &[u8],
+) -> Result<T, Corruption> {
     let config = bincode::config::standard().with_limit::<LIMIT>();
-    let (value, used) = bincode::serde::decode_from_slice(bytes, config)
-        .map_err(|e| format!("undecodable: {e}"))?;
+    let (value, used) =
+        bincode::serde::decode_from_slice(bytes, config).map_err(Corruption::Undecodable)?;
     if used != bytes.len() {
-        return Err(format!("{} trailing bytes", bytes.len() - used));
+        return Err(Corruption::TrailingBytes(bytes.len() - used));
     }
     Ok(value)
 }

@@ -9,8 +9,8 @@ mod sample;
 mod window;
 
 pub use chunk::{
-    CHUNK_FORMAT, Chunk, ChunkHeader, ChunkSpec, ReplayError, decode_chunk, encode_chunk,
-    read_chunk, read_header, write_chunk,
+    CHUNK_FORMAT, Chunk, ChunkHeader, ChunkSpec, Corruption, ReplayError, decode_chunk,
+    encode_chunk, read_chunk, read_header, write_chunk,
 };
 pub use sample::Sample;
-pub use window::{Batch, ReplayWindow, list_chunks};
+pub use window::{ReplayWindow, list_chunks};

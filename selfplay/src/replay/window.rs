@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use rand::Rng;
 use rzero_engine::Symmetry;
+use rzero_engine::network::Batch;
 
 use super::{ChunkSpec, ReplayError, Sample, read_chunk};
 
@@ -15,42 +16,6 @@ pub struct ReplayWindow {
     capacity: usize,
     /// Oldest first.
     samples: VecDeque<Sample>,
-}
-
-/// A training batch, laid out row-major: sample `i` owns `planes[i * P..(i + 1) * P]` (`P` =
-/// the shape's length) and `masks`/`policies[i * A..(i + 1) * A]` (`A` = actions).
-#[derive(Clone, PartialEq, Debug)]
-pub struct Batch {
-    /// Samples in the batch.
-    pub size: usize,
-    /// Input planes.
-    pub planes: Vec<f32>,
-    /// Legal-action masks.
-    pub masks: Vec<bool>,
-    /// Policy targets.
-    pub policies: Vec<f32>,
-    /// Game outcomes for the side to move.
-    pub z: Vec<f32>,
-    /// Root values of the searches.
-    pub root_values: Vec<f32>,
-    /// Each cell's final owner for the side to move, `size x cells` (0 for a sample without
-    /// the target).
-    pub ownership: Vec<f32>,
-    /// The final score margin for the side to move over the board's cells (0 for a sample
-    /// without the target).
-    pub score: Vec<f32>,
-}
-
-impl Batch {
-    /// Value targets from each sample's outcome and root value (e.g.
-    /// `TrainingSection::value_target`).
-    pub fn value_targets(&self, target: impl Fn(f32, f32) -> f32) -> Vec<f32> {
-        self.z
-            .iter()
-            .zip(&self.root_values)
-            .map(|(&z, &v)| target(z, v))
-            .collect()
-    }
 }
 
 impl ReplayWindow {
@@ -109,13 +74,16 @@ impl ReplayWindow {
         self.samples.drain(..excess);
     }
 
-    /// `size` samples drawn uniformly with replacement, each transformed by a symmetry drawn
-    /// uniformly from `symmetries` (none when it is empty); `None` when the window is empty.
+    /// A training batch of `size` samples drawn uniformly with replacement, each transformed by
+    /// a symmetry drawn uniformly from `symmetries` (none when it is empty), its value target
+    /// `value_target(z, root_value)` (e.g. `TrainingSection::value_target`); `None` when the
+    /// window is empty.
     pub fn sample_batch<R: Rng + ?Sized>(
         &self,
         rng: &mut R,
         size: usize,
         symmetries: &[Symmetry],
+        value_target: impl Fn(f32, f32) -> f32,
     ) -> Option<Batch> {
         if self.samples.is_empty() {
             return None;
@@ -123,12 +91,10 @@ impl ReplayWindow {
         let (p, a) = (self.spec.shape.len(), self.spec.num_actions);
         let cells = self.spec.shape.cells();
         let mut batch = Batch {
-            size,
-            planes: vec![0.0; size * p],
-            masks: vec![false; size * a],
-            policies: vec![0.0; size * a],
-            z: Vec::with_capacity(size),
-            root_values: Vec::with_capacity(size),
+            inputs: vec![0.0; size * p],
+            policy: vec![0.0; size * a],
+            value: Vec::with_capacity(size),
+            mask: vec![false; size * a],
             ownership: vec![0.0; size * cells],
             score: Vec::with_capacity(size),
         };
@@ -138,9 +104,9 @@ impl ReplayWindow {
         for i in 0..size {
             let sample = &self.samples[rng.random_range(0..self.samples.len())];
             let (dp, dm, dpol) = (
-                &mut batch.planes[i * p..(i + 1) * p],
-                &mut batch.masks[i * a..(i + 1) * a],
-                &mut batch.policies[i * a..(i + 1) * a],
+                &mut batch.inputs[i * p..(i + 1) * p],
+                &mut batch.mask[i * a..(i + 1) * a],
+                &mut batch.policy[i * a..(i + 1) * a],
             );
             let down = &mut batch.ownership[i * cells..(i + 1) * cells];
             let has_owners = !sample.ownership.is_empty();
@@ -166,8 +132,7 @@ impl ReplayWindow {
                     sym.apply_planes(&owners, down);
                 }
             }
-            batch.z.push(sample.z);
-            batch.root_values.push(sample.root_value);
+            batch.value.push(value_target(sample.z, sample.root_value));
             batch
                 .score
                 .push(sample.score.map_or(0.0, |s| s / cells as f32));

@@ -14,14 +14,14 @@ use rzero_engine::run::RunState;
 use super::lease::hostname;
 use super::{ACTOR_CHUNKS, chunk_name, is_actor_id, now_ms};
 use crate::app::{ForGame, for_game};
-use crate::budget::Budget;
+use crate::budget::RunBudget;
 use crate::config::Config;
 use crate::error::Error;
+use crate::iteration::IterationError;
 use crate::iteration::{play_batch, train_config};
 use crate::progress::Progress;
 use crate::replay::{ChunkSpec, encode_chunk};
 use crate::seed::{self, Stream};
-use crate::step::TrainError;
 use crate::store::Store;
 use crate::training_loop::fresh_dir;
 
@@ -130,7 +130,7 @@ impl ForGame for Actor {
         let net_config = NetConfig::for_game(game, config.network);
         let lr = config.training.learning_rate;
         let initial = Trainer::new(net_config, train_config(config, lr), config.run.seed)
-            .map_err(TrainError::from)?
+            .map_err(IterationError::from)?
             .network();
         let mut playing = Playing {
             checkpoint: None,
@@ -155,7 +155,7 @@ impl Actor {
     ) -> Result<(), Error> {
         let (job, config, games) = (self, &self.config, self.games);
         let spec = ChunkSpec::of(game);
-        let budget = Budget::new(config.run.iterations, config.run.hours);
+        let budget = RunBudget::new(config.run.iterations, config.run.hours);
         let progress = Progress::new(budget, false);
         // Games played with the current network: an actor plays at most one iteration's worth
         // with each, then waits for the next (what the learner cannot use soon goes stale).
@@ -203,7 +203,7 @@ impl Actor {
     }
 
     /// Whether the learner has spent the run's budget.
-    fn run_is_over(&self, budget: &Budget) -> Result<bool, Error> {
+    fn run_is_over(&self, budget: &RunBudget) -> Result<bool, Error> {
         let Some(bytes) = self.store.get("state.json")? else {
             return Ok(false);
         };
@@ -245,7 +245,7 @@ impl Actor {
         }
         let device = playing.net.device().clone();
         let (net, meta) = checkpoint::load(&dir, game, net_config, &device).map_err(|source| {
-            TrainError::Checkpoint {
+            IterationError::Checkpoint {
                 path: dir.clone(),
                 source,
             }

@@ -20,8 +20,8 @@ use rzero_engine::{Game, atomic};
 
 use super::{ACTOR_CHUNKS, chunk_actor};
 use crate::iteration::{GameSource, Gathered};
+use crate::iteration::{IterationContext, IterationError};
 use crate::replay::{Sample, decode_chunk};
-use crate::step::{IterationContext, TrainError};
 use crate::store::Store;
 
 /// The actor chunks of a run, as the learner takes them in.
@@ -52,7 +52,7 @@ impl Ingest {
         run: &RunDir,
         next: u64,
         max_staleness: u64,
-    ) -> Result<Ingest, TrainError> {
+    ) -> Result<Ingest, IterationError> {
         let mut taken = BTreeMap::new();
         for i in 0..next {
             let path = sources_path(run, i);
@@ -61,7 +61,7 @@ impl Ingest {
                     taken.insert(i, text.lines().map(str::to_owned).collect());
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(source) => return Err(TrainError::Io { path, source }),
+                Err(source) => return Err(IterationError::Io { path, source }),
             }
         }
         let seen = taken.values().flatten().cloned().collect();
@@ -76,7 +76,7 @@ impl Ingest {
 
     /// Removes the chunks taken in by iterations before `checkpointed` (whose checkpoints hold
     /// what they taught): the store keeps only what a resumed learner may still need.
-    fn collect_garbage(&mut self, checkpointed: u64) -> Result<(), TrainError> {
+    fn collect_garbage(&mut self, checkpointed: u64) -> Result<(), IterationError> {
         let done: Vec<u64> = self.taken.range(..checkpointed).map(|(&i, _)| i).collect();
         for i in done {
             for name in self.taken.remove(&i).unwrap_or_default() {
@@ -162,7 +162,7 @@ impl<G: Game> GameSource<G> for Ingest {
         &mut self,
         _net: &InferenceNet,
         ctx: &IterationContext<'_, G>,
-    ) -> Result<Gathered, TrainError> {
+    ) -> Result<Gathered, IterationError> {
         let started = Instant::now();
         self.collect_garbage(ctx.iteration)?;
         let want = ctx.config.selfplay.games_per_iteration;
@@ -204,7 +204,7 @@ impl<G: Game> GameSource<G> for Ingest {
         let path = sources_path(ctx.run, ctx.iteration);
         let mut list = intake.names.join("\n");
         list.push('\n');
-        atomic::write(&path, list.as_bytes()).map_err(|source| TrainError::Io {
+        atomic::write(&path, list.as_bytes()).map_err(|source| IterationError::Io {
             path: path.clone(),
             source,
         })?;
@@ -231,7 +231,7 @@ impl Ingest {
         name: &str,
         ctx: &IterationContext<'_, G>,
         intake: &mut Intake,
-    ) -> Result<(), TrainError> {
+    ) -> Result<(), IterationError> {
         let key = format!("{ACTOR_CHUNKS}/{name}");
         self.seen.insert(name.to_owned());
         let Some(bytes) = self.store.get(&key)? else {

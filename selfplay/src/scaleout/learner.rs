@@ -15,13 +15,13 @@ use rzero_engine::run::RunDir;
 use super::Ingest;
 use super::lease::Lease;
 use super::mirror::{Mirror, fetch_run, upload};
-use crate::app::{ForGame, for_game, train_step};
+use crate::app::{ForGame, for_game, run_training_loop};
 use crate::config::{self, Config, Overrides};
 use crate::error::Error;
-use crate::iteration::AlphaZeroStep;
+use crate::iteration::AlphaZero;
 use crate::rundir;
 use crate::store::Store;
-use crate::training_loop::Session;
+use crate::training_loop::TrainingRun;
 
 /// What `selfplay learner` was asked to do.
 #[derive(Clone, PartialEq, Debug)]
@@ -45,8 +45,8 @@ pub struct LearnerOptions {
 pub fn run_learner(options: LearnerOptions, visible: bool) -> Result<(), Error> {
     let store = Arc::new(Store::open(&options.run)?);
     let lease = Lease::acquire(store.clone(), Store::open(&options.run)?, options.lease_ttl)?;
-    let session = match open_session(&store, &options) {
-        Ok(session) => session,
+    let training_run = match open_run(&store, &options) {
+        Ok(training_run) => training_run,
         Err(e) => {
             // Refused before training: the next learner need not wait for the lease.
             let _ = lease.release();
@@ -54,17 +54,17 @@ pub fn run_learner(options: LearnerOptions, visible: bool) -> Result<(), Error> 
         }
     };
     let job = Learner {
-        session,
+        training_run,
         store,
         lease,
         max_staleness: options.max_staleness,
         visible,
     };
-    for_game(&job.session.config.clone(), job)
+    for_game(&job.training_run.config.clone(), job)
 }
 
 /// The run in the store, created or resumed in a fresh working copy.
-fn open_session(store: &Store, options: &LearnerOptions) -> Result<Session, Error> {
+fn open_run(store: &Store, options: &LearnerOptions) -> Result<TrainingRun, Error> {
     let work = options.work.clone().unwrap_or_else(|| {
         let name = format!("rzero-learner-{:016x}", fnv1a64(options.run.as_bytes()));
         std::env::temp_dir().join(name)
@@ -94,7 +94,7 @@ fn clear_work(work: &Path) -> Result<(), Error> {
     Ok(())
 }
 
-fn create(store: &Store, work: &Path, options: &LearnerOptions) -> Result<Session, Error> {
+fn create(store: &Store, work: &Path, options: &LearnerOptions) -> Result<TrainingRun, Error> {
     let config = config::resolve(options.config_file.as_deref(), &options.overrides)?;
     let run = rundir::create(work, &config)?;
     upload(store, run.root(), &run.config_path())?;
@@ -106,7 +106,7 @@ fn create(store: &Store, work: &Path, options: &LearnerOptions) -> Result<Sessio
         config.hash_hex()
     );
     let state = rundir::initial_state(&config);
-    Ok(Session { run, config, state })
+    Ok(TrainingRun { run, config, state })
 }
 
 fn resume(
@@ -114,7 +114,7 @@ fn resume(
     work: &Path,
     state: Vec<u8>,
     options: &LearnerOptions,
-) -> Result<Session, Error> {
+) -> Result<TrainingRun, Error> {
     fetch_run(store, work, state)?;
     let resumed = rundir::resume(work, &options.overrides)?;
     if let Some(file) = &options.config_file {
@@ -126,7 +126,7 @@ fn resume(
         store.url(),
         resumed.state.iteration + 1
     );
-    Ok(Session {
+    Ok(TrainingRun {
         run: resumed.run,
         config: resumed.config,
         state: resumed.state,
@@ -187,7 +187,7 @@ fn flatten(config: &Config) -> BTreeMap<String, String> {
 
 /// The learner's training, once the game is known.
 struct Learner {
-    session: Session,
+    training_run: TrainingRun,
     store: Arc<Store>,
     lease: Lease,
     max_staleness: u64,
@@ -197,19 +197,19 @@ struct Learner {
 impl ForGame for Learner {
     fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
         let Learner {
-            session,
+            training_run,
             store,
             lease,
             max_staleness,
             visible,
         } = self;
-        let checkpoint = session.run.state_checkpoint(&session.state)?;
-        let next = session.state.iteration;
-        let ingest = Ingest::new(store.clone(), &session.run, next, max_staleness)?;
-        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?
+        let checkpoint = training_run.run.state_checkpoint(&training_run.state)?;
+        let next = training_run.state.iteration;
+        let ingest = Ingest::new(store.clone(), &training_run.run, next, max_staleness)?;
+        let alphazero = AlphaZero::new(game, &training_run.config, checkpoint.as_deref())?
             .with_source(Box::new(ingest));
         let mut mirror = Mirror { store, lease };
-        train_step(game, session, step, &mut mirror, visible)?;
+        run_training_loop(game, training_run, alphazero, &mut mirror, visible)?;
         mirror.lease.release()
     }
 }
