@@ -154,7 +154,7 @@ pub(crate) fn for_game<J: ForGame>(config: &Config, job: J) -> Result<(), Error>
     }
 }
 
-/// Trains the training_run's game in this process.
+/// Trains the run's game in this process.
 fn train(training_run: TrainingRun, progress: bool) -> Result<(), Error> {
     let config = training_run.config.clone();
     for_game(
