@@ -8,24 +8,25 @@
 //! - [`players`]: contestants built from specs; [`gtp`]: GTP engines, client and server;
 //! - [`models`]: networks shipped inside the binaries;
 //! - [`matches`]: who plays whom, random openings, one game, a whole match;
-//! - [`session`]: a person against the engine in the terminal;
+//! - [`terminal`]: a person against the engine in the terminal;
 //! - [`analysis`]: what is measured of players and runs: accuracy on solved positions, the
-//!   learning curve, the rating ladder of a run's checkpoints, the review of played games;
-//! - [`cli`]: what the two binaries share.
+//!   learning curve, the rating ladder of a run's checkpoints, the review of played games.
+//!
+//! The binaries (`bin/`) share their command line's shape with selfplay's through
+//! `rzero_engine::cli`, and print each library error as its one-line message.
 
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod cli;
 pub mod formats;
 pub mod games;
 pub mod gtp;
 pub mod matches;
 pub mod models;
 pub mod players;
-pub mod session;
 pub mod spec;
 pub mod statistics;
+pub mod terminal;
 
 pub use formats::records::{EndReason, GameRecord, Outcome, ReadReport, RecordError, Side};
 pub use statistics::elo::{EloError, EloOptions, PairResult, PlayerRating, Ratings, fit_ratings};

@@ -6,7 +6,7 @@
 //! az:PATH[:OPTS]                     network search  (sims=400, search=puct, batch=8, sym=none;
 //!                                    PUCT's c=1.5, fpu=0.25; sims=0: raw policy)
 //! solver[:OPTS]                      perfect play (tic-tac-toe, connect-four)
-//! td:PATH[:OPTS]                     greedy on a TD(0) value table (`selfplay --method td0`)
+//! td:PATH[:OPTS]                     greedy on a TD(0) value table (`selfplay td0`)
 //! gtp:[time=S:]COMMAND LINE          an external GTP engine
 //! human                              a person at the terminal
 //! OPTS = key=value[,key=value...]    plus time=SECONDS and seed=S where they apply, and
@@ -26,12 +26,89 @@ use rzero_engine::network::SymmetryUse;
 
 /// A spec that does not parse; the message is one line naming the spec.
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("bad player '{spec}': {message}")]
+#[error("bad player '{spec}': {problem}")]
 pub struct SpecError {
     /// The spec as given.
     pub spec: String,
     /// What is wrong.
-    pub message: String,
+    pub problem: SpecProblem,
+}
+
+/// What is wrong with a spec.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum SpecProblem {
+    /// A kind no player has.
+    #[error(
+        "unknown player '{0}' (expected random, mcts, az:PATH, td:PATH, solver, gtp:COMMAND or \
+         human)"
+    )]
+    UnknownPlayer(String),
+    /// `human:...`.
+    #[error("human takes no options")]
+    HumanOptions,
+    /// `az:` or `td:` without a path.
+    #[error("missing {what} path ({kind}:PATH)")]
+    MissingPath {
+        /// The player kind.
+        kind: &'static str,
+        /// What the path names.
+        what: &'static str,
+    },
+    /// A path that is not there.
+    #[error("{what} path {} does not exist", path.display())]
+    NoSuchPath {
+        /// What the path names.
+        what: &'static str,
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// `gtp:` without a program.
+    #[error("missing command line (gtp:PROGRAM ARGS...)")]
+    MissingCommand,
+    /// A quote the command line does not close.
+    #[error("unclosed {0} in the command line")]
+    UnclosedQuote(char),
+    /// PUCT's settings on a Gumbel search.
+    #[error("c and fpu set PUCT, not search=gumbel")]
+    PuctOnGumbel,
+    /// An option without `=`.
+    #[error("option '{0}' needs a value (key=value)")]
+    NoValue(String),
+    /// An option the kind does not take.
+    #[error("unknown option '{key}' ({kind} takes {takes})")]
+    UnknownOption {
+        /// The option.
+        key: String,
+        /// The player kind.
+        kind: String,
+        /// The options it takes, or `no options`.
+        takes: String,
+    },
+    /// An option given twice.
+    #[error("option '{0}' is given twice")]
+    Repeated(String),
+    /// A value that is none of those the option takes.
+    #[error("{key}={value} is not {expected}")]
+    BadValue {
+        /// The option.
+        key: String,
+        /// The value as given.
+        value: String,
+        /// What the option takes.
+        expected: &'static str,
+    },
+    /// A count of zero where at least one is needed.
+    #[error("{0} must be at least 1")]
+    Zero(String),
+}
+
+/// The option `key=value` whose value is not what it takes.
+fn bad_value(key: &str, value: &str, expected: &'static str) -> SpecProblem {
+    SpecProblem::BadValue {
+        key: key.to_string(),
+        value: value.to_string(),
+        expected,
+    }
 }
 
 /// The search a network player runs.
@@ -136,9 +213,9 @@ impl FromStr for PlayerSpec {
     type Err = SpecError;
 
     fn from_str(text: &str) -> Result<Self, SpecError> {
-        let fail = |message: String| SpecError {
+        let fail = |problem: SpecProblem| SpecError {
             spec: text.to_string(),
-            message,
+            problem,
         };
         let trimmed = text.trim();
         let (head, rest) = match trimmed.split_once(':') {
@@ -155,15 +232,12 @@ impl FromStr for PlayerSpec {
         let options = match head {
             "random" | "solver" | "mcts" => rest.unwrap_or(""),
             "human" if rest.is_none() => "",
-            "human" => return Err(fail("human takes no options".into())),
+            "human" => return Err(fail(SpecProblem::HumanOptions)),
             "az" => return parse_az(spec, rest.unwrap_or("")).map_err(fail),
             "gtp" => return parse_gtp(spec, rest.unwrap_or("")).map_err(fail),
             "td" => return parse_td(spec, rest.unwrap_or("")).map_err(fail),
             other => {
-                return Err(fail(format!(
-                    "unknown player '{other}' (expected random, mcts, az:PATH, td:PATH, solver, \
-                     gtp:COMMAND or human)"
-                )));
+                return Err(fail(SpecProblem::UnknownPlayer(other.to_string())));
             }
         };
         spec.kind = match head {
@@ -184,26 +258,26 @@ impl FromStr for PlayerSpec {
 /// `KIND:PATH[:OPTS]`: the options are whatever follows the last `:` if it holds an `=`; the
 /// path must exist. `what` names the file in messages.
 fn path_and_options<'a>(
-    kind: &str,
-    what: &str,
+    kind: &'static str,
+    what: &'static str,
     rest: &'a str,
-) -> Result<(PathBuf, &'a str), String> {
+) -> Result<(PathBuf, &'a str), SpecProblem> {
     let (path, options) = match rest.rsplit_once(':') {
         Some((p, o)) if o.contains('=') => (p, o),
         _ => (rest, ""),
     };
     if path.is_empty() {
-        return Err(format!("missing {what} path ({kind}:PATH)"));
+        return Err(SpecProblem::MissingPath { kind, what });
     }
     let path = PathBuf::from(path);
     if !path.exists() {
-        return Err(format!("{what} path {} does not exist", path.display()));
+        return Err(SpecProblem::NoSuchPath { what, path });
     }
     Ok((path, options))
 }
 
 /// `td:PATH[:seed=S]`.
-fn parse_td(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
+fn parse_td(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, SpecProblem> {
     let (path, options) = path_and_options("td", "table", rest)?;
     spec.kind = Kind::Td { path };
     apply_options(&mut spec, "td", options)?;
@@ -211,7 +285,7 @@ fn parse_td(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
 }
 
 /// `az:PATH[:OPTS]`.
-fn parse_az(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
+fn parse_az(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, SpecProblem> {
     let (path, options) = path_and_options("az", "checkpoint", rest)?;
     spec.kind = Kind::Az {
         path,
@@ -231,14 +305,14 @@ fn parse_az(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
     } = &spec.kind
         && (c.is_some() || fpu.is_some())
     {
-        return Err("c and fpu set PUCT, not search=gumbel".into());
+        return Err(SpecProblem::PuctOnGumbel);
     }
     Ok(spec)
 }
 
 /// `gtp:[time=S:]COMMAND`: an options group before the command is recognised by its `key=`
 /// items and the absence of blanks.
-fn parse_gtp(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
+fn parse_gtp(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, SpecProblem> {
     let (options, command) = match rest.split_once(':') {
         Some((o, c)) if !o.is_empty() && !o.contains(char::is_whitespace) && o.contains('=') => {
             (o, c)
@@ -247,7 +321,7 @@ fn parse_gtp(mut spec: PlayerSpec, rest: &str) -> Result<PlayerSpec, String> {
     };
     let command = split_command(command)?;
     if command.is_empty() {
-        return Err("missing command line (gtp:PROGRAM ARGS...)".into());
+        return Err(SpecProblem::MissingCommand);
     }
     spec.kind = Kind::Gtp { command };
     apply_options(&mut spec, "gtp", options)?;
@@ -269,11 +343,11 @@ fn allowed(kind: &str) -> &'static [&'static str] {
 }
 
 /// Parses `key=value,...` into `spec`.
-fn apply_options(spec: &mut PlayerSpec, kind: &str, options: &str) -> Result<(), String> {
+fn apply_options(spec: &mut PlayerSpec, kind: &str, options: &str) -> Result<(), SpecProblem> {
     let mut seen: Vec<&str> = Vec::new();
     for item in options.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let Some((key, value)) = item.split_once('=') else {
-            return Err(format!("option '{item}' needs a value (key=value)"));
+            return Err(SpecProblem::NoValue(item.to_string()));
         };
         let (key, value) = (key.trim(), value.trim());
         if !allowed(kind).contains(&key) {
@@ -283,10 +357,11 @@ fn apply_options(spec: &mut PlayerSpec, kind: &str, options: &str) -> Result<(),
             } else {
                 keys
             };
-            return Err(format!("unknown option '{key}' ({kind} takes {takes})"));
+            let (key, kind) = (key.to_string(), kind.to_string());
+            return Err(SpecProblem::UnknownOption { key, kind, takes });
         }
         if seen.contains(&key) {
-            return Err(format!("option '{key}' is given twice"));
+            return Err(SpecProblem::Repeated(key.to_string()));
         }
         seen.push(key);
         set_option(spec, key, value)?;
@@ -294,7 +369,7 @@ fn apply_options(spec: &mut PlayerSpec, kind: &str, options: &str) -> Result<(),
     Ok(())
 }
 
-fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), String> {
+fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), SpecProblem> {
     match (key, &mut spec.kind) {
         ("time", _) => spec.time = Some(seconds(value)?),
         ("seed", _) => spec.seed = Some(number(key, value)?),
@@ -310,7 +385,7 @@ fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), Strin
             *search = match value {
                 "puct" => NetSearch::Puct,
                 "gumbel" => NetSearch::Gumbel,
-                _ => return Err(format!("search={value} is not puct or gumbel")),
+                _ => return Err(bad_value(key, value, "puct or gumbel")),
             }
         }
         ("sym", Kind::Az { sym, .. }) => {
@@ -318,7 +393,7 @@ fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), Strin
                 "none" => SymmetryUse::Identity,
                 "random" => SymmetryUse::Random,
                 "average" => SymmetryUse::Average,
-                _ => return Err(format!("sym={value} is not none, random or average")),
+                _ => return Err(bad_value(key, value, "none, random or average")),
             }
         }
         _ => unreachable!("allowed() lists only the keys handled here"),
@@ -326,44 +401,44 @@ fn set_option(spec: &mut PlayerSpec, key: &str, value: &str) -> Result<(), Strin
     Ok(())
 }
 
-fn number<T: FromStr>(key: &str, value: &str) -> Result<T, String> {
+fn number<T: FromStr>(key: &str, value: &str) -> Result<T, SpecProblem> {
     value
         .parse()
-        .map_err(|_| format!("{key}={value} is not a whole number"))
+        .map_err(|_| bad_value(key, value, "a whole number"))
 }
 
-fn positive<T: FromStr + PartialEq + Default>(key: &str, value: &str) -> Result<T, String> {
+fn positive<T: FromStr + PartialEq + Default>(key: &str, value: &str) -> Result<T, SpecProblem> {
     let n: T = number(key, value)?;
     if n == T::default() {
-        return Err(format!("{key} must be at least 1"));
+        return Err(SpecProblem::Zero(key.to_string()));
     }
     Ok(n)
 }
 
-fn non_negative(key: &str, value: &str) -> Result<f32, String> {
+fn non_negative(key: &str, value: &str) -> Result<f32, SpecProblem> {
     match value.parse::<f32>() {
         Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
-        _ => Err(format!("{key}={value} is not a number >= 0")),
+        _ => Err(bad_value(key, value, "a number >= 0")),
     }
 }
 
 /// A win rate strictly between 0 and 1/2.
-fn win_rate(key: &str, value: &str) -> Result<f32, String> {
+fn win_rate(key: &str, value: &str) -> Result<f32, SpecProblem> {
     match value.parse::<f32>() {
         Ok(x) if x > 0.0 && x < 0.5 => Ok(x),
-        _ => Err(format!("{key}={value} is not a win rate between 0 and 0.5")),
+        _ => Err(bad_value(key, value, "a win rate between 0 and 0.5")),
     }
 }
 
-fn seconds(value: &str) -> Result<Duration, String> {
+fn seconds(value: &str) -> Result<Duration, SpecProblem> {
     match value.parse::<f64>() {
         Ok(s) if s.is_finite() && s > 0.0 && s < 1e6 => Ok(Duration::from_secs_f64(s)),
-        _ => Err(format!("time={value} is not a positive number of seconds")),
+        _ => Err(bad_value("time", value, "a positive number of seconds")),
     }
 }
 
 /// Splits a command line into words: blanks separate, single or double quotes group.
-pub fn split_command(line: &str) -> Result<Vec<String>, String> {
+pub fn split_command(line: &str) -> Result<Vec<String>, SpecProblem> {
     let mut words = Vec::new();
     let mut word: Option<String> = None;
     let mut quote: Option<char> = None;
@@ -380,7 +455,7 @@ pub fn split_command(line: &str) -> Result<Vec<String>, String> {
         }
     }
     if let Some(q) = quote {
-        return Err(format!("unclosed {q} in the command line"));
+        return Err(SpecProblem::UnclosedQuote(q));
     }
     words.extend(word);
     Ok(words)

@@ -1,6 +1,8 @@
 //! rzero-engine: the game-independent core of rzero.
 //!
 //! - [`atomic`]: crash-safe file writes (temp file + rename);
+//! - [`cli`] (feature `cli`): the binaries' one command-line shape: clap's derive API, one-line
+//!   errors, exit codes;
 //! - [`game`]: the [`Game`] trait every game implements;
 //! - [`hash`]: FNV-1a, the one stable hash (configurations, checksums);
 //! - [`evaluator`]: the batched [`Evaluator`] interface the search calls at its leaves;
@@ -19,6 +21,8 @@
 
 pub mod atomic;
 pub mod bot;
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod contest;
 pub mod evaluator;
 pub mod evaluators;

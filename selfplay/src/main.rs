@@ -23,6 +23,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand};
+use rzero_engine::cli::{FAILURE, USAGE, fail, parse_or_exit};
 use rzero_engine::network::DeviceChoice;
 use rzero_engine::network::device::DEVICE_HELP;
 use rzero_engine::td::TdConfig;
@@ -157,22 +158,14 @@ fn main() -> ExitCode {
     rzero_engine::network::tune_allocator();
     // SAFETY: first thing in main, before any thread starts.
     unsafe { rzero_engine::network::device::keep_burn_default_on_cpu() };
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
-        Err(e) if !e.use_stderr() => {
-            // --help and --version.
-            let _ = e.print();
-            return ExitCode::SUCCESS;
-        }
-        Err(e) => return fail(&one_line(&e), 2),
-    };
+    let cli: Cli = parse_or_exit("selfplay");
     let command = match command(cli) {
         Ok(command) => command,
-        Err(message) => return fail(&message, 2),
+        Err(message) => return fail("selfplay", &message, USAGE),
     };
     match app::execute(command, true) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => fail(&e.to_string(), 1),
+        Err(e) => fail("selfplay", &e.to_string(), FAILURE),
     }
 }
 
@@ -274,31 +267,4 @@ fn td_command(task: TdRun) -> Result<Command, String> {
         return Err("--eval-every must be at least 1".into());
     }
     Ok(Command::Td(task))
-}
-
-/// Clap's message on one line: the error, then its possible values or tip if it has them.
-fn one_line(e: &clap::Error) -> String {
-    let text = e.render().to_string();
-    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
-    let first = lines.next().unwrap_or("bad arguments");
-    let mut first = first.strip_prefix("error: ").unwrap_or(first).to_owned();
-    // A line ending in `:` (missing arguments) names what it lists on the next one.
-    if first.ends_with(':')
-        && let Some(item) = lines.next()
-    {
-        first = format!("{first} {item}");
-    }
-    let hint = lines.find_map(|l| {
-        l.strip_prefix("tip: ")
-            .or_else(|| l.strip_prefix('[').and_then(|l| l.strip_suffix(']')))
-    });
-    match hint {
-        Some(hint) => format!("{first} ({hint})"),
-        None => first,
-    }
-}
-
-fn fail(message: &str, code: u8) -> ExitCode {
-    eprintln!("selfplay: {message}");
-    ExitCode::from(code)
 }

@@ -1,7 +1,7 @@
 //! `arena`: matches between players, their ratings, and the rating ladder of a self-play run.
 //!
 //! ```text
-//! arena --game G [--size N] [--komi K] --players SPEC SPEC... --out RESULTS.jsonl [options]
+//! arena match --game G [--size N] [--komi K] --players SPEC SPEC... --out RESULTS.jsonl [options]
 //! arena ratings RESULTS.jsonl... [--anchor NAME]
 //! arena ladder RUN_DIR [--games N] [--sims N] [--refs SPEC...] [--every N]
 //! arena accuracy tictactoe --players SPEC...
@@ -10,8 +10,10 @@
 //! arena review RESULTS.jsonl... [--from-ply N] [--top N] [--by-opening]
 //! ```
 //!
+//! `arena --game G ...`, with no subcommand, is shorthand for `arena match --game G ...`.
 //! `--device DEVICE` (any command) puts the `az` players' networks on a GPU.
 
+use std::error::Error;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -21,7 +23,6 @@ use rzero_arena::analysis::accuracy::{ProblemSet, connect4_sets, score, tictacto
 use rzero_arena::analysis::curve::{CurveOptions, run_curve, table};
 use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
 use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
-use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::formats::records::{GameRecord, count_agreement, read_merged};
 use rzero_arena::games::ArenaGame;
@@ -29,6 +30,7 @@ use rzero_arena::games::GameChoice;
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
 use rzero_arena::spec::parse_all;
+use rzero_engine::cli::{FAILURE, fail, parse_or_exit};
 use rzero_engine::network::DeviceChoice;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::device::DEVICE_HELP;
@@ -50,6 +52,7 @@ const SPRT_GAME_CAP: u64 = 2000;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    /// `arena match`'s flags, for the shorthand without the subcommand.
     #[command(flatten)]
     play: MatchArgs,
     #[arg(long, global = true, value_name = "DEVICE", default_value_t, help = DEVICE_HELP)]
@@ -101,6 +104,8 @@ struct MatchArgs {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// A match between players (also run by these flags without the subcommand).
+    Match(MatchArgs),
     /// The share of optimal moves of players on solved positions.
     Accuracy {
         #[command(subcommand)]
@@ -184,19 +189,20 @@ fn main() -> ExitCode {
         Some(Command::Ladder(options)) => ladder(options, device),
         Some(Command::Accuracy { game }) => accuracy(game, device),
         Some(Command::Curve(options)) => curve(options, device),
-        None => play(cli.play, device),
+        Some(Command::Match(args)) => play_match(args, device),
+        None => play_match(cli.play, device),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => fail("arena", &message),
+        Err(message) => fail("arena", &message.to_string(), FAILURE),
     }
 }
 
-fn play(args: MatchArgs, device: DeviceChoice) -> Result<(), String> {
+fn play_match(args: MatchArgs, device: DeviceChoice) -> Result<(), Box<dyn Error>> {
     let kind = args.game.ok_or("--game is required")?;
     let game = GameChoice::new(kind, args.size, args.komi)?;
     let players = parse_all(&args.players)?;
-    let device = open_device(device)?;
+    let device = device.open()?;
     let sprt = match &args.sprt {
         Some(text) => Some(SprtOptions::parse(text, args.sprt_per_game)?),
         None => None,
@@ -240,8 +246,8 @@ fn play(args: MatchArgs, device: DeviceChoice) -> Result<(), String> {
     Ok(())
 }
 
-fn accuracy(game: AccuracyGame, device: DeviceChoice) -> Result<(), String> {
-    let device = open_device(device)?;
+fn accuracy(game: AccuracyGame, device: DeviceChoice) -> Result<(), Box<dyn Error>> {
+    let device = device.open()?;
     match game {
         AccuracyGame::Tictactoe { players } => score_all(&players, &[tictactoe_set()?], &device),
         AccuracyGame::Connect4 {
@@ -261,7 +267,7 @@ fn score_all<G: ArenaGame>(
     players: &[String],
     sets: &[ProblemSet<G>],
     device: &Device,
-) -> Result<(), String> {
+) -> Result<(), Box<dyn Error>> {
     for spec in &parse_all(players)? {
         for set in sets {
             println!("{}", score(spec, set, true, device)?.line());
@@ -270,8 +276,8 @@ fn score_all<G: ArenaGame>(
     Ok(())
 }
 
-fn curve(options: CurveOptions, device: DeviceChoice) -> Result<(), String> {
-    let report = run_curve(&options, &open_device(device)?)?;
+fn curve(options: CurveOptions, device: DeviceChoice) -> Result<(), Box<dyn Error>> {
+    let report = run_curve(&options, &device.open()?)?;
     print!("{}", table(&report.points));
     println!("csv: {}", report.csv.display());
     print_charts(&report.plots);
@@ -279,7 +285,7 @@ fn curve(options: CurveOptions, device: DeviceChoice) -> Result<(), String> {
 }
 
 /// The games of results files, merged; an unfinished last line is skipped with a warning.
-fn read_results(files: &[PathBuf]) -> Result<Vec<GameRecord>, String> {
+fn read_results(files: &[PathBuf]) -> Result<Vec<GameRecord>, Box<dyn Error>> {
     let report = read_merged(files)?;
     for path in &report.truncated {
         eprintln!("arena: {}: skipped an unfinished last line", path.display());
@@ -287,7 +293,7 @@ fn read_results(files: &[PathBuf]) -> Result<Vec<GameRecord>, String> {
     Ok(report.records)
 }
 
-fn ratings(files: &[PathBuf], anchor: Option<&str>) -> Result<(), String> {
+fn ratings(files: &[PathBuf], anchor: Option<&str>) -> Result<(), Box<dyn Error>> {
     print!("{}", ratings_table(&read_results(files)?, anchor)?);
     Ok(())
 }
@@ -297,7 +303,7 @@ fn review(
     from_ply: Option<usize>,
     top: usize,
     by_opening: bool,
-) -> Result<(), String> {
+) -> Result<(), Box<dyn Error>> {
     let records = read_results(files)?;
     let review = review_records(&records, from_ply, true)?;
     print!("{}", report(&review, top));
@@ -307,8 +313,8 @@ fn review(
     Ok(())
 }
 
-fn ladder(options: LadderOptions, device: DeviceChoice) -> Result<(), String> {
-    let report = run_ladder(&options, &open_device(device)?)?;
+fn ladder(options: LadderOptions, device: DeviceChoice) -> Result<(), Box<dyn Error>> {
+    let report = run_ladder(&options, &device.open()?)?;
     println!(
         "ladder: {} games played, {} already in {}",
         report.matches.played,

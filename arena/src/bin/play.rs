@@ -5,20 +5,21 @@
 //! opponent (on stderr under `--gtp`, where stdout is the protocol's). Works over a plain pipe:
 //! when stdin is not a terminal each input line is echoed, so a transcript reads well.
 
+use std::error::Error;
 use std::io::{self, IsTerminal};
 use std::process::ExitCode;
 use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
-use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
 use rzero_arena::gtp::server::{DeadStones, ServeOptions, serve};
 use rzero_arena::models::{default_player, strongest};
 use rzero_arena::players::build;
 use rzero_arena::players::network::resolve_checkpoint;
-use rzero_arena::session::{SessionOptions, run_session};
 use rzero_arena::spec::{AZ_SIMS, Kind, MCTS_SIMS, PlayerSpec};
+use rzero_arena::terminal::{TerminalOptions, play_in_terminal};
 use rzero_engine::Player;
+use rzero_engine::cli::{FAILURE, fail, parse_or_exit};
 use rzero_engine::network::DeviceChoice;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::read_meta;
@@ -69,7 +70,7 @@ struct Cli {
     device: DeviceChoice,
 }
 
-/// The session or the GTP server, for the chosen game.
+/// The terminal game or the GTP server, for the chosen game.
 struct Play {
     spec: PlayerSpec,
     /// The line naming the opponent.
@@ -83,9 +84,9 @@ struct Play {
 }
 
 impl GameTask for Play {
-    type Output = Result<(), String>;
+    type Output = Result<(), Box<dyn Error>>;
 
-    fn run<G: ArenaGame>(self, start: G) -> Result<(), String> {
+    fn run<G: ArenaGame>(self, start: G) -> Result<(), Box<dyn Error>> {
         let mut engine = build(&self.spec, &start, &self.device)?;
         let (stdin, stdout) = (io::stdin(), io::stdout());
         let done = if self.gtp {
@@ -99,18 +100,18 @@ impl GameTask for Play {
             serve(start, engine, options, input, stdout.lock())
         } else {
             println!("{}", self.opponent);
-            let options = SessionOptions {
+            let options = TerminalOptions {
                 human: self.human,
                 echo: !stdin.is_terminal(),
                 seed: self.seed,
             };
-            run_session(start, engine.as_mut(), options, stdin.lock(), stdout.lock())
+            play_in_terminal(start, engine.as_mut(), options, stdin.lock(), stdout.lock())
         };
-        done.map_err(|e| e.to_string())
+        Ok(done?)
     }
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
     let mut game = GameChoice::new(cli.game, cli.size, cli.komi)?;
     let default = cli.player.is_none();
     if default && cli.komi.is_none() {
@@ -123,9 +124,7 @@ fn run(cli: Cli) -> Result<(), String> {
         Some(text) => text,
         None => default_player(&game)?,
     };
-    let spec: PlayerSpec = text
-        .parse()
-        .map_err(|e: rzero_arena::spec::SpecError| e.to_string())?;
+    let spec: PlayerSpec = text.parse()?;
     if spec.kind == Kind::Human {
         return Err("--player human: the engine must be a program".into());
     }
@@ -142,7 +141,7 @@ fn run(cli: Cli) -> Result<(), String> {
         dead_stones: cli.dead_stones,
         human,
         seed: cli.seed,
-        device: open_device(cli.device)?,
+        device: cli.device.open()?,
     })
 }
 
@@ -196,6 +195,6 @@ fn main() -> ExitCode {
     unsafe { rzero_engine::network::device::keep_burn_default_on_cpu() };
     match run(parse_or_exit("play")) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => fail("play", &message),
+        Err(message) => fail("play", &message.to_string(), FAILURE),
     }
 }

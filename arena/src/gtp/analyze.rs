@@ -31,17 +31,8 @@ use std::time::{Duration, Instant};
 use rzero_engine::search::{MoveStats, Search};
 use rzero_engine::{Game, Heads, Player};
 
+use super::error::GtpError;
 use super::protocol::{parse_color, response};
-
-/// The analysis commands, as `list_commands` names them.
-pub const ANALYZE_COMMANDS: [&str; 6] = [
-    "lz-analyze",
-    "lz-genmove_analyze",
-    "kata-analyze",
-    "kata-genmove_analyze",
-    "analyze",
-    "genmove_analyze",
-];
 
 /// The tree size (nodes of 32 bytes: 512 MiB) at which a long analysis stops growing the tree.
 pub const MAX_ANALYSIS_NODES: usize = 1 << 24;
@@ -82,15 +73,9 @@ pub struct Request {
 const SILENT_KEYS: [&str; 4] = ["ownershipstdev", "movesownership", "pvvisits", "rootinfo"];
 
 impl Request {
-    /// The request `name` and `args` make; `None` when `name` is no analysis command.
-    pub fn parse(name: &str, args: &[String]) -> Option<Result<Request, String>> {
-        let (dialect, genmove) = match name {
-            "lz-analyze" | "analyze" => (Dialect::Leela, false),
-            "lz-genmove_analyze" | "genmove_analyze" => (Dialect::Leela, true),
-            "kata-analyze" => (Dialect::Kata, false),
-            "kata-genmove_analyze" => (Dialect::Kata, true),
-            _ => return None,
-        };
+    /// The request of a command in `dialect` (generating a move or not) with `args`; the
+    /// server's command table says which command is which.
+    pub fn new(dialect: Dialect, genmove: bool, args: &[String]) -> Result<Request, GtpError> {
         let mut request = Request {
             dialect,
             genmove,
@@ -100,10 +85,10 @@ impl Request {
             max_moves: usize::MAX,
             ownership: false,
         };
-        Some(request.read_args(args).map(|()| request))
+        request.read_args(args).map(|()| request)
     }
 
-    fn read_args(&mut self, args: &[String]) -> Result<(), String> {
+    fn read_args(&mut self, args: &[String]) -> Result<(), GtpError> {
         let mut rest = args;
         if let Some((first, tail)) = rest.split_first()
             && let Some(player) = parse_color(first)
@@ -112,7 +97,7 @@ impl Request {
             rest = tail;
         }
         if self.genmove && self.player.is_none() {
-            return Err("invalid color".into());
+            return Err(GtpError::InvalidColor);
         }
         if let Some((first, tail)) = rest.split_first()
             && let Ok(cs) = first.parse()
@@ -121,18 +106,18 @@ impl Request {
             rest = tail;
         }
         while let Some((key, tail)) = rest.split_first() {
-            let value = tail.first().ok_or("syntax error")?;
-            let number = || value.parse::<u64>().map_err(|_| "syntax error".to_string());
+            let value = tail.first().ok_or(GtpError::Syntax)?;
+            let number = || value.parse::<u64>().map_err(|_| GtpError::Syntax);
             match key.to_ascii_lowercase().as_str() {
                 "interval" => self.interval = centiseconds(number()?),
                 "minmoves" => self.min_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
                 "maxmoves" => self.max_moves = usize::try_from(number()?).unwrap_or(usize::MAX),
-                "avoid" | "allow" => return Err(format!("{key} is not supported")),
+                "avoid" | "allow" => return Err(GtpError::Unsupported(key.clone())),
                 "ownership" => self.ownership = boolean(value)?,
                 k if SILENT_KEYS.contains(&k) => {
                     boolean(value)?;
                 }
-                _ => return Err("syntax error".into()),
+                _ => return Err(GtpError::Syntax),
             }
             rest = &tail[1..];
         }
@@ -196,11 +181,11 @@ impl Request {
 }
 
 /// `true` or `false`, in any case.
-fn boolean(value: &str) -> Result<bool, String> {
+fn boolean(value: &str) -> Result<bool, GtpError> {
     match value.to_ascii_lowercase().as_str() {
         "true" => Ok(true),
         "false" => Ok(false),
-        _ => Err("syntax error".into()),
+        _ => Err(GtpError::Syntax),
     }
 }
 

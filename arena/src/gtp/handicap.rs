@@ -3,6 +3,7 @@
 //! the centre; up to 4 stones on 7x7 and on even sizes, up to 9 on odd sizes from 9x9, none below
 //! 7x7.
 
+use super::error::GtpError;
 use crate::formats::sgf::GTP_COLUMNS;
 
 /// The layout for 2 to 9 stones: (column, row) in 0 (near), 1 (middle), 2 (far) per axis.
@@ -46,9 +47,9 @@ pub fn max_fixed(size: usize) -> usize {
 }
 
 /// The GTP vertices of `stones` fixed handicap stones on a `size` board.
-pub fn fixed_points(size: usize, stones: usize) -> Result<Vec<String>, String> {
+pub fn fixed_points(size: usize, stones: usize) -> Result<Vec<String>, GtpError> {
     if !(2..=max_fixed(size)).contains(&stones) {
-        return Err("invalid number of stones".into());
+        return Err(GtpError::InvalidStones);
     }
     let line = if size < 13 { 2 } else { 3 };
     let coordinate = |third: u8| match third {

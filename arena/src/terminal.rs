@@ -3,7 +3,7 @@
 //! After every move the board is shown; after the engine's, its move, its evaluation (win
 //! probability `(v + 1) / 2` for the engine) and its top moves with their shares. Commands:
 //! `undo`, `hint`, `new`, `swap`, `help`, `quit`; anything else is read as a move. A bad line
-//! gets one line of explanation and the prompt again. The end of the input ends the session.
+//! gets one line of explanation and the prompt again. The end of the input ends the game.
 
 use std::io::{self, BufRead, Write};
 
@@ -17,9 +17,9 @@ use crate::players::{Contestant, Turn};
 const HELP: &str = "moves in the game's notation; commands: undo (take back your last move \
                     and the reply), hint, new (new game), swap (change sides), help, quit";
 
-/// How the session talks.
+/// How the terminal game talks.
 #[derive(Clone, Copy, Debug)]
-pub struct SessionOptions {
+pub struct TerminalOptions {
     /// The side the person plays.
     pub human: Player,
     /// Print each input line after the prompt (for transcripts when the input is a pipe).
@@ -28,26 +28,26 @@ pub struct SessionOptions {
     pub seed: u64,
 }
 
-/// The session state: every position of the current game, so undo is exact.
-struct Session<'a, G: ArenaGame, W> {
+/// The terminal game's state: every position of the current game, so undo is exact.
+struct TerminalGame<'a, G: ArenaGame, W> {
     start: G,
     positions: Vec<G>,
     engine: &'a mut dyn Contestant<G>,
-    options: SessionOptions,
+    options: TerminalOptions,
     games: u64,
     resigned: Option<Player>,
     out: W,
 }
 
-/// Runs a session from `start` until `quit` or the end of `input`.
-pub fn run_session<G: ArenaGame>(
+/// Plays in the terminal from `start` until `quit` or the end of `input`.
+pub fn play_in_terminal<G: ArenaGame>(
     start: G,
     engine: &mut dyn Contestant<G>,
-    options: SessionOptions,
+    options: TerminalOptions,
     input: impl BufRead,
     out: impl Write,
 ) -> io::Result<()> {
-    let mut session = Session {
+    let mut terminal = TerminalGame {
         positions: vec![start.clone()],
         start,
         engine,
@@ -56,33 +56,33 @@ pub fn run_session<G: ArenaGame>(
         resigned: None,
         out,
     };
-    writeln!(session.out, "{HELP}")?;
-    session.new_game()?;
+    writeln!(terminal.out, "{HELP}")?;
+    terminal.new_game()?;
     let mut lines = lossy_lines(input);
     loop {
-        if session.engine_to_move() {
-            if !session.engine_moves()? {
+        if terminal.engine_to_move() {
+            if !terminal.engine_moves()? {
                 return Ok(());
             }
             continue;
         }
-        write!(session.out, "{}> ", session.prompt())?;
-        session.out.flush()?;
+        write!(terminal.out, "{}> ", terminal.prompt())?;
+        terminal.out.flush()?;
         let Some(line) = lines.next() else {
-            writeln!(session.out)?;
+            writeln!(terminal.out)?;
             return Ok(());
         };
         let line = line?;
-        if session.options.echo {
-            writeln!(session.out, "{line}")?;
+        if terminal.options.echo {
+            writeln!(terminal.out, "{line}")?;
         }
-        if !session.command(line.trim())? {
+        if !terminal.command(line.trim())? {
             return Ok(());
         }
     }
 }
 
-impl<G: ArenaGame, W: Write> Session<'_, G, W> {
+impl<G: ArenaGame, W: Write> TerminalGame<'_, G, W> {
     fn current(&self) -> &G {
         self.positions
             .last()
@@ -105,7 +105,7 @@ impl<G: ArenaGame, W: Write> Session<'_, G, W> {
         }
     }
 
-    /// Handles one input line; false to end the session.
+    /// Handles one input line; false to end the game.
     fn command(&mut self, line: &str) -> io::Result<bool> {
         match line {
             "" => {}
@@ -185,7 +185,7 @@ impl<G: ArenaGame, W: Write> Session<'_, G, W> {
         self.show()
     }
 
-    /// The engine's move; false if it failed (the session ends).
+    /// The engine's move; false if it failed (play ends).
     fn engine_moves(&mut self) -> io::Result<bool> {
         let game = self.current().clone();
         let me = mark(game.to_move());
