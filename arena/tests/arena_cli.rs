@@ -47,6 +47,10 @@ fn ratings_command_prints_the_live_table() {
     );
     let anchored = stdout(&arena(&["ratings", out, "--anchor", "random"]));
     assert!(anchored.contains("Elo relative to random"), "{anchored}");
+    // `arena match` is what the flags alone run: it finds every game already played.
+    let resumed = arena(&[&["match"][..], &args].concat());
+    let text = stdout(&resumed);
+    assert!(text.contains(": 0 games played, 24 already in"), "{text}");
 }
 
 #[test]

@@ -17,6 +17,7 @@ use std::error::Error;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use clap::builder::RangedU64ValueParser;
 use clap::{Args, Parser, Subcommand};
 use rzero_arena::analysis::AnalysisError;
 use rzero_arena::analysis::accuracy::{ProblemSet, connect4_sets, score, tictactoe_set};
@@ -59,6 +60,7 @@ struct Cli {
     device: DeviceChoice,
 }
 
+/// The flags of a match.
 #[derive(Args, Debug)]
 struct MatchArgs {
     /// tictactoe, connect4 or go.
@@ -131,8 +133,8 @@ enum Command {
         files: Vec<PathBuf>,
         /// Judge the moves from this ply on (default: 1 in tic-tac-toe, 7 in connect-four, whose
         /// earlier plies take the solver minutes each).
-        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
-        from_ply: Option<u64>,
+        #[arg(long, value_parser = RangedU64ValueParser::<usize>::new().range(1..))]
+        from_ply: Option<usize>,
         /// The most repeated mistakes listed.
         #[arg(long, default_value_t = 10)]
         top: usize,
@@ -185,7 +187,7 @@ fn main() -> ExitCode {
             from_ply,
             top,
             by_opening,
-        }) => review(&files, from_ply.map(|p| p as usize), top, by_opening),
+        }) => review(&files, from_ply, top, by_opening),
         Some(Command::Ladder(options)) => ladder(options, device),
         Some(Command::Accuracy { game }) => accuracy(game, device),
         Some(Command::Curve(options)) => curve(options, device),
