@@ -66,10 +66,13 @@ pub(super) type Answer = Result<String, GtpError>;
 /// What sees a player's search after each batch, and says whether it goes on.
 pub(super) type Watch<'a, G> = &'a mut dyn FnMut(&Search<G>) -> bool;
 
+/// A command that answers with one response, from its arguments.
+type Respond<G> = fn(&mut Server<G>, &[String]) -> Answer;
+
 /// What answers a command.
 enum Handler<G: ArenaGame> {
-    /// One response, from the command's arguments.
-    Answer(fn(&mut Server<G>, &[String]) -> Answer),
+    /// One response.
+    Answer(Respond<G>),
     /// An analysis stream (see [`super::analyze`]) in the dialect, generating a move or not.
     Analyze(Dialect, bool),
 }
@@ -82,16 +85,13 @@ struct Entry<G: ArenaGame> {
     handler: Handler<G>,
 }
 
-/// Whether a command is Go's only, in the table.
+/// A command every game answers, in the table.
 const ANY: bool = false;
+/// A command only Go answers, in the table.
 const GO: bool = true;
 
 impl<G: ArenaGame> Entry<G> {
-    const fn answer(
-        name: &'static str,
-        go_only: bool,
-        handler: fn(&mut Server<G>, &[String]) -> Answer,
-    ) -> Self {
+    const fn answer(name: &'static str, go_only: bool, handler: Respond<G>) -> Self {
         let handler = Handler::Answer(handler);
         Entry {
             name,
@@ -111,7 +111,7 @@ impl<G: ArenaGame> Entry<G> {
 }
 
 /// The `i`th argument of a command.
-pub(super) fn arg(args: &[String], i: usize) -> Option<&str> {
+fn arg(args: &[String], i: usize) -> Option<&str> {
     args.get(i).map(String::as_str)
 }
 
