@@ -75,7 +75,7 @@ fn tables_round_trip_and_bad_files_fail_with_one_line() {
 
     let error = |text: &str, game: &str| {
         std::fs::write(&path, text).unwrap();
-        let e = ValueTable::load(&path, game).unwrap_err();
+        let e = ValueTable::load(&path, game).unwrap_err().to_string();
         assert!(!e.contains('\n'), "{e}");
         e
     };
@@ -86,6 +86,8 @@ fn tables_round_trip_and_bad_files_fail_with_one_line() {
     assert!(error(other, "tictactoe").contains("format \"other\""));
     let wild = r#"{"format":"rzero-td0-table","game":"tictactoe","games":1,"values":[[7,1.5]]}"#;
     assert!(error(wild, "tictactoe").contains("outside [0, 1]"));
-    let missing = ValueTable::load(&dir.path().join("none.json"), "tictactoe").unwrap_err();
+    let missing = ValueTable::load(&dir.path().join("none.json"), "tictactoe")
+        .unwrap_err()
+        .to_string();
     assert!(missing.starts_with("cannot read"), "{missing}");
 }

@@ -1,8 +1,9 @@
 //! The games the arena knows, chosen at run time and dispatched to generic code.
 //!
 //! Everything that plays is written once, generic over [`ArenaGame`] (a [`Game`] plus the few
-//! per-game facts matches need: its solver, GTP set-up, SGF). A [`GameTask`] is instantiated for
-//! each game by [`GameChoice::run`], so no code is copied per game.
+//! per-game facts matches need: its solver, GTP set-up, SGF), as a [`WithGame`] for every
+//! `G: ArenaGame`; the games crate's [`GameChoice::run`] instantiates it for the chosen game, so
+//! no code is copied per game.
 
 use rzero_engine::Game;
 use rzero_engine::bot::{Bot, MinimaxBot};
@@ -10,6 +11,8 @@ use rzero_games::connect4::Connect4;
 use rzero_games::go::{Go, GoConfig, GoConfigError, PLAYOUTS};
 use rzero_games::tictactoe::TicTacToe;
 use rzero_games::{GameKind, UnknownGame};
+
+pub use rzero_games::{GameChoice, WithGame};
 
 use crate::formats::records::{EndReason, GameRecord, Outcome, Side};
 use crate::formats::sgf::{GoGame, SgfError, write_go};
@@ -309,100 +312,45 @@ fn sgf_result(end: &Go, record: &GameRecord) -> String {
     }
 }
 
-/// Code generic over the game, run for the game chosen at run time.
-pub trait GameTask {
-    /// What the task returns.
-    type Output;
-    /// Runs the task from the start position `start`.
-    fn run<G: ArenaGame>(self, start: G) -> Self::Output;
+/// The game `kind`, with `size` and `komi` where it has them.
+pub fn choose(
+    kind: GameKind,
+    size: Option<usize>,
+    komi: Option<f32>,
+) -> Result<GameChoice, GameError> {
+    let fixed = |n: usize| match (size, komi) {
+        (Some(s), _) if s != n => Err(GameError::FixedSize {
+            game: kind.name().into(),
+            size: n,
+        }),
+        (_, Some(_)) => Err(GameError::NoKomi(kind.name().into())),
+        _ => Ok(GoConfig::default()),
+    };
+    let go = match kind {
+        GameKind::TicTacToe => fixed(3)?,
+        GameKind::Connect4 => fixed(7)?,
+        GameKind::Go => {
+            let mut config = GoConfig::with_size(size.unwrap_or(9));
+            if let Some(k) = komi {
+                config.komi = k;
+            }
+            config
+        }
+    };
+    Ok(GameChoice::new(kind, go)?)
 }
 
-/// A game and its configuration, as chosen on the command line.
-#[derive(Clone, Debug, PartialEq)]
-pub enum GameChoice {
-    /// Tic-tac-toe.
-    TicTacToe,
-    /// Connect-four.
-    Connect4,
-    /// Go with its configuration.
-    Go(GoConfig),
-}
-
-impl GameChoice {
-    /// The game `kind`, with `size` and `komi` where it has them.
-    pub fn new(
-        kind: GameKind,
-        size: Option<usize>,
-        komi: Option<f32>,
-    ) -> Result<GameChoice, GameError> {
-        let fixed = |game: GameChoice, n: usize| match (size, komi) {
-            (Some(s), _) if s != n => Err(GameError::FixedSize {
-                game: kind.name().into(),
-                size: n,
-            }),
-            (_, Some(_)) => Err(GameError::NoKomi(kind.name().into())),
-            _ => Ok(game),
-        };
-        match kind {
-            GameKind::TicTacToe => fixed(GameChoice::TicTacToe, 3),
-            GameKind::Connect4 => fixed(GameChoice::Connect4, 7),
-            GameKind::Go => {
-                let mut config = GoConfig::with_size(size.unwrap_or(9));
-                if let Some(k) = komi {
-                    config.komi = k;
-                }
-                config.validate()?;
-                Ok(GameChoice::Go(config))
-            }
+/// The game `name` with the configuration stored in a checkpoint (`Game::Config` as JSON).
+pub fn from_config(name: &str, config: &serde_json::Value) -> Result<GameChoice, GameError> {
+    match name.parse()? {
+        GameKind::Go => {
+            let go = serde_json::from_value(config.clone()).map_err(|source| GameError::Config {
+                game: name.into(),
+                config: config.clone(),
+                source,
+            })?;
+            Ok(GameChoice::new(GameKind::Go, go)?)
         }
-    }
-
-    /// The game `name` with the configuration stored in a checkpoint (`Game::Config` as JSON).
-    pub fn from_config(name: &str, config: &serde_json::Value) -> Result<GameChoice, GameError> {
-        let bad = |source| GameError::Config {
-            game: name.into(),
-            config: config.clone(),
-            source,
-        };
-        match name.parse()? {
-            GameKind::Go => {
-                let config: GoConfig = serde_json::from_value(config.clone()).map_err(bad)?;
-                config.validate()?;
-                Ok(GameChoice::Go(config))
-            }
-            kind => GameChoice::new(kind, None, None),
-        }
-    }
-
-    /// Which game this is.
-    pub fn kind(&self) -> GameKind {
-        match self {
-            GameChoice::TicTacToe => GameKind::TicTacToe,
-            GameChoice::Connect4 => GameKind::Connect4,
-            GameChoice::Go(_) => GameKind::Go,
-        }
-    }
-
-    /// The game's name.
-    pub fn name(&self) -> &'static str {
-        self.kind().name()
-    }
-
-    /// The board side: the Go board's, 3 for tic-tac-toe, 7 (columns) for connect-four.
-    pub fn size(&self) -> usize {
-        match self {
-            GameChoice::TicTacToe => 3,
-            GameChoice::Connect4 => 7,
-            GameChoice::Go(config) => config.size,
-        }
-    }
-
-    /// Runs `task` on this game's start position.
-    pub fn run<T: GameTask>(&self, task: T) -> T::Output {
-        match self {
-            GameChoice::TicTacToe => task.run(TicTacToe::default()),
-            GameChoice::Connect4 => task.run(Connect4::default()),
-            GameChoice::Go(config) => task.run(Go::new(*config)),
-        }
+        kind => choose(kind, None, None),
     }
 }

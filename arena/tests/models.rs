@@ -3,7 +3,7 @@
 //! terminal and over GTP).
 
 use crate::support::{match_options, play, stderr, stdout};
-use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
+use rzero_arena::games::{self, ArenaGame, GameChoice, WithGame};
 use rzero_arena::matches::run_match;
 use rzero_arena::models::{MODELS, ShippedModel, default_player, strongest, unpack};
 use rzero_arena::players::network::load_network;
@@ -13,10 +13,10 @@ use rzero_engine::network::checkpoint::read_meta;
 /// Loads `model` for `start`'s game and plays it against `random`.
 struct Check(&'static ShippedModel);
 
-impl GameTask for Check {
+impl<G: ArenaGame> WithGame<G> for Check {
     type Output = ();
 
-    fn run<G: ArenaGame>(self, start: G) {
+    fn run(self, start: G) {
         let model = self.0;
         let dir = unpack(model).unwrap();
         let meta = read_meta(&dir).unwrap();
@@ -47,7 +47,7 @@ impl GameTask for Check {
 }
 
 fn game_of(model: &ShippedModel) -> GameChoice {
-    GameChoice::new(model.game.parse().unwrap(), Some(model.size), None).unwrap()
+    games::choose(model.game.parse().unwrap(), Some(model.size), None).unwrap()
 }
 
 #[test]
@@ -86,7 +86,7 @@ fn play_uses_the_strongest_model_in_the_terminal_and_over_gtp() {
 #[test]
 fn a_model_serves_only_its_own_board() {
     for size in 5..=9 {
-        let game = GameChoice::new(rzero_games::GameKind::Go, Some(size), None).unwrap();
+        let game = games::choose(rzero_games::GameKind::Go, Some(size), None).unwrap();
         let spec = default_player(&game).unwrap();
         match strongest(&game) {
             Some(model) => assert!(spec.ends_with(model.options) && model.size == size),

@@ -10,7 +10,7 @@ use std::path::Path;
 use proptest::prelude::*;
 use rzero_arena::formats::records::{EndReason, GameRecord, Outcome, Side, read_all};
 use rzero_arena::formats::sgf::{GoGame, write_go};
-use rzero_arena::games::GameChoice;
+use rzero_arena::games;
 use rzero_arena::matches::SprtOptions;
 use rzero_arena::spec::PlayerSpec;
 use rzero_arena::statistics::elo::parse_pairwise_csv;
@@ -145,7 +145,7 @@ proptest! {
         if let Ok(report) = read_all(&path) {
             for r in &report.records {
                 // A record may name any game config: building it fails or works, never panics.
-                let _ = GameChoice::from_config(&r.game, &r.config);
+                let _ = games::from_config(&r.game, &r.config);
             }
         }
         prop_assert_eq!(snapshot(dir.path()), before);

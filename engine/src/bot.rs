@@ -4,8 +4,7 @@
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use crate::evaluator::{Evaluator, Heads};
-use crate::evaluators::RolloutEvaluator;
+use crate::evaluators::{Evaluator, Heads, RolloutEvaluator};
 use crate::game::{Action, Game};
 use crate::minimax::{Minimax, MinimaxError};
 use crate::search::{Search, SearchConfig, SearchError, SearchResult};

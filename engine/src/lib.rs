@@ -3,10 +3,10 @@
 //! - [`atomic`]: crash-safe file writes (temp file + rename);
 //! - [`game`]: the [`Game`] trait every game implements;
 //! - [`hash`]: FNV-1a, the one stable hash (configurations, checksums);
-//! - [`evaluator`]: the batched [`Evaluator`] interface the search calls at its leaves;
+//! - [`evaluators`]: the batched [`Evaluator`] interface the search calls at its leaves, and
+//!   network-free evaluators (uniform priors, random rollouts);
 //! - [`symmetry`]: board symmetries for data augmentation;
 //! - [`search`]: Monte Carlo tree search (UCT, PUCT, Gumbel) over any game;
-//! - [`evaluators`]: network-free evaluators (uniform priors, random rollouts);
 //! - [`minimax`]: the exact solver of small games;
 //! - [`oracle`]: what a game knows exactly: solved benchmark positions and a perfect judge;
 //! - [`opening`]: random opening lines for matches and self-play;
@@ -20,7 +20,6 @@
 pub mod atomic;
 pub mod bot;
 pub mod contest;
-pub mod evaluator;
 pub mod evaluators;
 pub mod game;
 pub mod hash;
@@ -37,6 +36,6 @@ pub mod symmetry;
 pub mod td;
 pub mod zobrist;
 
-pub use evaluator::{Evaluator, Heads};
+pub use evaluators::{Evaluator, Heads};
 pub use game::{Action, Game, NotationError, Player, Shape, Status, legal_mask, parse_legal};
 pub use symmetry::Symmetry;

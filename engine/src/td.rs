@@ -9,17 +9,17 @@
 //! the game ends, each player's last afterstate moves toward that player's outcome.
 
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use crate::bot::{Bot, BotError, Decision};
+use crate::game::{Action, Game, Player, Status};
 
 /// The file a TD run directory keeps its table in.
 pub const TABLE_FILE: &str = "td0.json";
-use crate::game::{Action, Game, Player, Status};
 
 /// Marks a file as a TD(0) table (checked on load).
 const FORMAT: &str = "rzero-td0-table";
@@ -89,7 +89,7 @@ impl ValueTable {
 
     /// Writes the table for `game_name` atomically, sorted by hash so equal tables give equal
     /// files. `games` is how many games trained it.
-    pub fn save(&self, path: &Path, game_name: &str, games: u64) -> Result<(), String> {
+    pub fn save(&self, path: &Path, game_name: &str, games: u64) -> Result<(), TableError> {
         let mut values: Vec<(u64, f32)> = self.values.iter().map(|(&k, &v)| (k, v)).collect();
         values.sort_unstable_by_key(|&(k, _)| k);
         let file = TableFile {
@@ -98,37 +98,107 @@ impl ValueTable {
             games,
             values,
         };
-        let bytes = serde_json::to_vec(&file).map_err(|e| e.to_string())?;
-        crate::atomic::write(path, &bytes)
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        let bytes = serde_json::to_vec(&file).map_err(TableError::Encode)?;
+        crate::atomic::write(path, &bytes).map_err(|source| TableError::Write {
+            path: path.to_owned(),
+            source,
+        })
     }
 
     /// Reads a table saved for `game_name`; returns it with the number of games that trained it.
-    pub fn load(path: &Path, game_name: &str) -> Result<(ValueTable, u64), String> {
-        let name = path.display();
-        let bytes = std::fs::read(path).map_err(|e| format!("cannot read {name}: {e}"))?;
-        let file: TableFile = serde_json::from_slice(&bytes)
-            .map_err(|e| format!("{name} is not a TD(0) table: {e}"))?;
+    pub fn load(path: &Path, game_name: &str) -> Result<(ValueTable, u64), TableError> {
+        let path_buf = || path.to_owned();
+        let bytes = std::fs::read(path).map_err(|source| TableError::Read {
+            path: path_buf(),
+            source,
+        })?;
+        let file: TableFile = serde_json::from_slice(&bytes).map_err(|source| TableError::Parse {
+            path: path_buf(),
+            source,
+        })?;
         if file.format != FORMAT {
-            return Err(format!(
-                "{name} is not a TD(0) table (format {:?})",
-                file.format
-            ));
+            return Err(TableError::Format {
+                path: path_buf(),
+                format: file.format,
+            });
         }
         if file.game != game_name {
-            return Err(format!(
-                "{name} is a table for {}, not {game_name}",
-                file.game
-            ));
+            return Err(TableError::OtherGame {
+                path: path_buf(),
+                found: file.game,
+                wanted: game_name.into(),
+            });
         }
-        if let Some((k, v)) = file.values.iter().find(|(_, v)| !(0.0..=1.0).contains(v)) {
-            return Err(format!(
-                "{name}: value {v} of state {k:016x} is outside [0, 1]"
-            ));
+        if let Some(&(state, value)) = file.values.iter().find(|(_, v)| !(0.0..=1.0).contains(v)) {
+            return Err(TableError::Value {
+                path: path_buf(),
+                state,
+                value,
+            });
         }
         let values = file.values.into_iter().collect();
         Ok((ValueTable { values }, file.games))
     }
+}
+
+/// Why a table cannot be saved or loaded; one line, naming the file.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    /// The file cannot be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The table file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The file cannot be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The table file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The table cannot be encoded as JSON.
+    #[error("cannot encode the TD(0) table: {0}")]
+    Encode(serde_json::Error),
+    /// The file is not JSON of a table.
+    #[error("{} is not a TD(0) table: {source}", path.display())]
+    Parse {
+        /// The table file.
+        path: PathBuf,
+        /// Why it does not parse.
+        source: serde_json::Error,
+    },
+    /// The file is JSON of something else.
+    #[error("{} is not a TD(0) table (format {format:?})", path.display())]
+    Format {
+        /// The table file.
+        path: PathBuf,
+        /// The format it names.
+        format: String,
+    },
+    /// The table was learnt on another game.
+    #[error("{} is a table for {found}, not {wanted}", path.display())]
+    OtherGame {
+        /// The table file.
+        path: PathBuf,
+        /// The game it is for.
+        found: String,
+        /// The game asked for.
+        wanted: String,
+    },
+    /// A value that is no probability.
+    #[error("{}: value {value} of state {state:016x} is outside [0, 1]", path.display())]
+    Value {
+        /// The table file.
+        path: PathBuf,
+        /// The state's hash.
+        state: u64,
+        /// Its value.
+        value: f32,
+    },
 }
 
 /// The file layout of a saved table.

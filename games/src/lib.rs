@@ -1,6 +1,8 @@
-//! rzero-games: the games rzero plays, each behind the engine's [`rzero_engine::Game`] trait,
-//! and [`GameKind`], which names one of them on command lines and in files.
+//! rzero-games: the games rzero plays, each behind the engine's [`rzero_engine::Game`] trait;
+//! [`GameKind`], which names one of them on command lines and in files; and [`GameChoice`], a
+//! game chosen at run time, which runs code generic over the game ([`WithGame`]) on it.
 
+mod choice;
 pub mod connect4;
 pub mod go;
 pub mod tictactoe;
@@ -10,6 +12,8 @@ use std::str::FromStr;
 
 use rzero_engine::Game;
 use serde::{Deserialize, Serialize};
+
+pub use choice::{GameChoice, WithAnyGame, WithGame};
 
 /// The games, by the name command lines, configurations and checkpoints use ([`Game::NAME`]).
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Serialize, Deserialize)]
@@ -44,20 +48,9 @@ impl fmt::Display for GameKind {
 }
 
 /// A name that is no game's.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown game `{0}`, expected tictactoe, connect4 or go")]
 pub struct UnknownGame(pub String);
-
-impl fmt::Display for UnknownGame {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "unknown game `{}`, expected tictactoe, connect4 or go",
-            self.0
-        )
-    }
-}
-
-impl std::error::Error for UnknownGame {}
 
 impl FromStr for GameKind {
     type Err = UnknownGame;

@@ -6,12 +6,10 @@ use std::path::PathBuf;
 use rzero_engine::oracle::Oracle;
 use rzero_engine::report::plot;
 use rzero_engine::run::RunDir;
-use rzero_games::connect4::Connect4;
-use rzero_games::go::Go;
-use rzero_games::tictactoe::TicTacToe;
+use rzero_games::{GameChoice, WithAnyGame, WithGame};
 
 use crate::budget::Budget;
-use crate::config::{self, Config, ConfigError, GameKind, Overrides};
+use crate::config::{self, Config, ConfigError, Overrides};
 use crate::error::Error;
 use crate::iteration::AlphaZeroStep;
 use crate::progress::Progress;
@@ -135,23 +133,15 @@ pub fn execute(command: Command, progress: bool) -> Result<(), Error> {
     }
 }
 
-/// Work that needs the configured game's type.
-pub(crate) trait ForGame {
-    /// Does the work on `game`.
-    fn run<G: Oracle>(self, game: &G) -> Result<(), Error>;
-}
-
-/// Runs `job` on the game `config` names.
-pub(crate) fn for_game<J: ForGame>(config: &Config, job: J) -> Result<(), Error> {
-    match config.game.name {
-        GameKind::TicTacToe => job.run(&TicTacToe::default()),
-        GameKind::Connect4 => job.run(&Connect4::default()),
-        GameKind::Go => {
-            let go =
-                Go::try_new(config.go_config()).map_err(|e| ConfigError::Invalid(e.to_string()))?;
-            job.run(&go)
-        }
-    }
+/// Runs `job`, work that needs the configured game's type (a [`WithGame`] for every
+/// `G: Oracle`), on the game `config` names.
+pub(crate) fn for_game(
+    config: &Config,
+    job: impl WithAnyGame<Result<(), Error>>,
+) -> Result<(), Error> {
+    GameChoice::new(config.game.name, config.go_config())
+        .map_err(|e| ConfigError::Invalid(e.to_string()))?
+        .run(job)
 }
 
 /// Trains the session's game in this process.
@@ -166,13 +156,15 @@ struct SingleProcess {
     progress: bool,
 }
 
-impl ForGame for SingleProcess {
-    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+impl<G: Oracle> WithGame<G> for SingleProcess {
+    type Output = Result<(), Error>;
+
+    fn run(self, game: G) -> Result<(), Error> {
         let session = self.session;
         let checkpoint = session.run.state_checkpoint(&session.state)?;
-        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?;
+        let step = AlphaZeroStep::new(&game, &session.config, checkpoint.as_deref())?;
         train_step(
-            game,
+            &game,
             session,
             step,
             &mut training_loop::Alone,

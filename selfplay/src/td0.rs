@@ -16,7 +16,7 @@ use rzero_engine::bot::MinimaxBot;
 use rzero_engine::contest::{BotSeat, Contestant, Ending, Loss, play_pairs};
 use rzero_engine::oracle::{OracleError, Problem, problem_set};
 use rzero_engine::report::progress;
-use rzero_engine::td::{TABLE_FILE, TdBot, TdConfig, TdLearner, ValueTable};
+use rzero_engine::td::{TABLE_FILE, TableError, TdBot, TdConfig, TdLearner, ValueTable};
 use rzero_games::tictactoe::TicTacToe;
 
 /// The measurements' file name in the run directory.
@@ -65,8 +65,8 @@ pub enum TdError {
         source: std::io::Error,
     },
     /// The table cannot be read or written (the message names the file).
-    #[error("{0}")]
-    Table(String),
+    #[error(transparent)]
+    Table(#[from] TableError),
     /// The solved positions could not be had.
     #[error(transparent)]
     Oracle(#[from] OracleError),

@@ -18,7 +18,7 @@ use rzero_engine::run::metrics::IterationMetrics;
 
 use crate::analysis::error::AnalysisError;
 use crate::formats::ratings::{rate, ratings_table};
-use crate::games::GameChoice;
+use crate::games::{self, GameChoice};
 use crate::matches::{MatchOptions, MatchReport, MatchTask};
 use crate::spec::{PlayerSpec, parse_all};
 
@@ -68,7 +68,7 @@ pub fn run_ladder(options: &LadderOptions, device: &Device) -> Result<LadderRepo
     let run = RunDir::open(&options.run)?;
     let checkpoints = every_nth(checkpoints::list(&run.checkpoints_dir())?, options.every);
     let first = &checkpoints[0].meta;
-    let game = GameChoice::from_config(&first.game, &first.game_config)?;
+    let game = games::from_config(&first.game, &first.game_config)?;
     let mut texts: Vec<String> = checkpoints
         .iter()
         .map(|c| format!("az:{}:sims={}", c.dir.display(), options.sims))

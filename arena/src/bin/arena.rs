@@ -24,8 +24,7 @@ use rzero_arena::analysis::review::{report, review_records, split_records, split
 use rzero_arena::cli::{fail, open_device, parse_or_exit};
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::formats::records::{GameRecord, count_agreement, read_merged};
-use rzero_arena::games::ArenaGame;
-use rzero_arena::games::GameChoice;
+use rzero_arena::games::{self, ArenaGame};
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
 use rzero_arena::spec::parse_all;
@@ -194,7 +193,7 @@ fn main() -> ExitCode {
 
 fn play(args: MatchArgs, device: DeviceChoice) -> Result<(), String> {
     let kind = args.game.ok_or("--game is required")?;
-    let game = GameChoice::new(kind, args.size, args.komi)?;
+    let game = games::choose(kind, args.size, args.komi)?;
     let players = parse_all(&args.players)?;
     let device = open_device(device)?;
     let sprt = match &args.sprt {

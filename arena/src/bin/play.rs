@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use clap::{Parser, ValueEnum};
 use rzero_arena::cli::{fail, open_device, parse_or_exit};
-use rzero_arena::games::{ArenaGame, GameChoice, GameTask};
+use rzero_arena::games::{self, ArenaGame, GameChoice, WithGame};
 use rzero_arena::gtp::server::{DeadStones, ServeOptions, serve};
 use rzero_arena::models::{default_player, strongest};
 use rzero_arena::players::build;
@@ -82,10 +82,10 @@ struct Play {
     device: Device,
 }
 
-impl GameTask for Play {
+impl<G: ArenaGame> WithGame<G> for Play {
     type Output = Result<(), String>;
 
-    fn run<G: ArenaGame>(self, start: G) -> Result<(), String> {
+    fn run(self, start: G) -> Result<(), String> {
         let mut engine = build(&self.spec, &start, &self.device)?;
         let (stdin, stdout) = (io::stdin(), io::stdout());
         let done = if self.gtp {
@@ -111,12 +111,12 @@ impl GameTask for Play {
 }
 
 fn run(cli: Cli) -> Result<(), String> {
-    let mut game = GameChoice::new(cli.game, cli.size, cli.komi)?;
+    let mut game = games::choose(cli.game, cli.size, cli.komi)?;
     let default = cli.player.is_none();
     if default && cli.komi.is_none() {
         // The shipped model plays where it was measured: 7x7's fair komi for go7.
         if let Some(komi) = strongest(&game).and_then(|m| m.komi()) {
-            game = GameChoice::new(cli.game, cli.size, Some(komi))?;
+            game = games::choose(cli.game, cli.size, Some(komi))?;
         }
     }
     let text = match cli.player {

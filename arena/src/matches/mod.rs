@@ -228,13 +228,13 @@ fn save(
     }
 }
 
-/// [`run_match`] as a [`crate::games::GameTask`], for a game chosen at run time.
+/// [`run_match`] as a [`crate::games::WithGame`], for a game chosen at run time.
 pub struct MatchTask<'a>(pub &'a MatchOptions);
 
-impl crate::games::GameTask for MatchTask<'_> {
+impl<G: ArenaGame> crate::games::WithGame<G> for MatchTask<'_> {
     type Output = Result<MatchReport, MatchError>;
 
-    fn run<G: ArenaGame>(self, start: G) -> Self::Output {
+    fn run(self, start: G) -> Self::Output {
         run_match(&start, self.0)
     }
 }

@@ -6,6 +6,7 @@ use rzero_engine::contest::Failure;
 use rzero_engine::network::NetError;
 use rzero_engine::network::checkpoint::META_FILE;
 use rzero_engine::search::SearchError;
+use rzero_engine::td::TableError;
 
 use crate::games::GameError;
 
@@ -34,9 +35,9 @@ pub enum PlayerError {
     /// A checkpoint or network that does not load.
     #[error(transparent)]
     Net(#[from] NetError),
-    /// A TD(0) table that does not load (the engine's message).
-    #[error("{0}")]
-    Table(String),
+    /// A TD(0) table that does not load.
+    #[error(transparent)]
+    Table(#[from] TableError),
     /// A perfect player for a game without one.
     #[error(transparent)]
     Game(#[from] GameError),

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use rzero_engine::bot::{Bot, BotError, Decision, MctsBot};
-use rzero_engine::evaluator::Evaluator;
+use rzero_engine::evaluators::Evaluator;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};

@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use crate::bot::{Bot, BotError, Decision};
-use crate::evaluator::Heads;
+use crate::evaluators::Heads;
 use crate::game::{Action, Game};
 use crate::search::Search;
 

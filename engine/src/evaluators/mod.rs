@@ -1,5 +1,9 @@
-//! Evaluators that need no network: uniform priors, optionally with random rollouts for the
-//! value (the classic Monte Carlo evaluation of UCT).
+//! Position evaluators: what the search asks at a leaf, and the ones that need no network
+//! (uniform priors, optionally with random rollouts for the value: the classic Monte Carlo
+//! evaluation of UCT); the network's own lives in `network`.
+//!
+//! The contract is batched from the start: the search hands over many leaves at once so a neural
+//! network sees large batches, and a cheap evaluator simply loops.
 
 mod rollout;
 mod uniform;
@@ -8,6 +12,34 @@ pub use rollout::RolloutEvaluator;
 pub use uniform::UniformEvaluator;
 
 use crate::game::{Action, Game};
+
+/// Evaluates batches of ongoing positions.
+pub trait Evaluator<G: Game> {
+    /// For each `positions[i]` (none of them finished), writes prior probabilities over the action
+    /// space into `priors[i * A..(i + 1) * A]` (`A = num_actions()`; zero on illegal actions,
+    /// summing to 1 over the legal ones) and a value in [-1, 1] for the side to move into
+    /// `values[i]`.
+    fn evaluate(&mut self, positions: &[G], priors: &mut [f32], values: &mut [f32]);
+
+    /// What KataGo's auxiliary heads predict for each of `positions` (finished ones included):
+    /// `None`, the default, for an evaluator without them. Off the search's hot path: GTP's
+    /// analysis and `final_status_list` ask for it, a few positions at a time.
+    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+        let _ = positions;
+        None
+    }
+}
+
+/// A network's auxiliary predictions for one position, for the side to move.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Heads {
+    /// Each cell's final owner in [-1, 1] (1: the side to move), in the encoding's cell order
+    /// (Go: action order); `None` without an ownership head.
+    pub ownership: Option<Vec<f32>>,
+    /// The final score margin in points (Go: area difference with komi), `None` without a score
+    /// head.
+    pub score: Option<f32>,
+}
 
 /// Writes uniform priors for each of `positions` into its row of `priors`, and `value` of each
 /// into `values`.

@@ -3,7 +3,7 @@
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use crate::evaluator::Evaluator;
+use super::Evaluator;
 use crate::game::{Action, Game};
 
 /// Uniform priors, and for the value the mean result (for the side to move) of `rollouts`

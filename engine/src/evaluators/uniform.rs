@@ -1,6 +1,6 @@
 //! Uniform priors and a neutral value.
 
-use crate::evaluator::Evaluator;
+use super::Evaluator;
 use crate::game::{Action, Game};
 
 /// Uniform priors over the legal moves and value 0: search guided by the rules alone.

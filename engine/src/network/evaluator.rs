@@ -3,7 +3,7 @@
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use crate::evaluator::{Evaluator, Heads};
+use crate::evaluators::{Evaluator, Heads};
 use crate::game::{Action, Game};
 use crate::symmetry::Symmetry;
 

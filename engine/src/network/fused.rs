@@ -21,7 +21,7 @@ use super::device::is_cpu;
 use super::kernels::Isa;
 use super::layers::{Taps, add_per_position, global_pool, host_vec, input_rows, weight_matrix};
 use super::model::{ConvBn, Net};
-use crate::evaluator::Heads;
+use crate::evaluators::Heads;
 
 /// The network in inference form (eval-mode batch norm folded in). Cheap to clone: the weights
 /// are shared.

@@ -44,6 +44,8 @@ struct Series {
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+/// What drawing on an [`Area`] returns.
+type Drawn = Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
 /// What a chart's x axis shows.
 type XAxis = fn(&IterationMetrics) -> f64;
 
@@ -114,7 +116,7 @@ fn register_font() {
 fn write_png(
     path: &Path,
     size: (u32, u32),
-    draw: impl FnOnce(&Area) -> Result<(), String>,
+    draw: impl FnOnce(&Area) -> Drawn,
 ) -> Result<(), PlotError> {
     let fail = |message: String| PlotError::Draw {
         path: path.to_owned(),
@@ -125,12 +127,11 @@ fn write_png(
         let area = BitMapBackend::new(&tmp, size).into_drawing_area();
         let drawn = area
             .fill(&WHITE)
-            .map_err(|e| e.to_string())
             .and_then(|()| draw(&area))
-            .and_then(|()| area.present().map_err(|e| e.to_string()));
-        if let Err(message) = drawn {
+            .and_then(|()| area.present());
+        if let Err(e) = drawn {
             let _ = std::fs::remove_file(&tmp);
-            return Err(fail(message));
+            return Err(fail(e.to_string()));
         }
     }
     std::fs::rename(&tmp, path)
@@ -138,7 +139,7 @@ fn write_png(
         .map_err(|e| fail(e.to_string()))
 }
 
-fn draw_losses(area: &Area, records: &[IterationMetrics]) -> Result<(), String> {
+fn draw_losses(area: &Area, records: &[IterationMetrics]) -> Drawn {
     let by_iteration = |f: fn(&IterationMetrics) -> Option<f64>| points(records, iteration, f);
     let series = [
         series("total", RED, by_iteration(|r| r.loss_total)),
@@ -148,7 +149,7 @@ fn draw_losses(area: &Area, records: &[IterationMetrics]) -> Result<(), String> 
     panel(area, "Training loss", "iteration", "loss", &series, None)
 }
 
-fn draw_strength(area: &Area, records: &[IterationMetrics]) -> Result<(), String> {
+fn draw_strength(area: &Area, records: &[IterationMetrics]) -> Drawn {
     let panels = area.split_evenly((2, 2));
     let axes: [(&str, XAxis); 2] = [("iteration", iteration), ("core-hours", |r| r.core_hours)];
     for (column, (x_name, x)) in axes.into_iter().enumerate() {
@@ -229,7 +230,7 @@ fn panel(
     y_desc: &str,
     series: &[Series],
     y_range: Option<Range<f64>>,
-) -> Result<(), String> {
+) -> Drawn {
     let all = || series.iter().flat_map(|s| s.points.iter());
     let x_range = span(all().map(|p| p.0));
     let y_range = y_range.unwrap_or_else(|| span(all().map(|p| p.1)));
@@ -238,8 +239,7 @@ fn panel(
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(60)
-        .build_cartesian_2d(x_range.clone(), y_range.clone())
-        .map_err(|e| e.to_string())?;
+        .build_cartesian_2d(x_range.clone(), y_range.clone())?;
     let (x_span, y_span) = (x_range.end - x_range.start, y_range.end - y_range.start);
     let x_label = move |v: &f64| tick(*v, x_span);
     let y_label = move |v: &f64| tick(*v, y_span);
@@ -250,8 +250,7 @@ fn panel(
         .x_label_formatter(&x_label)
         .y_label_formatter(&y_label)
         .label_style((FAMILY, 14))
-        .draw()
-        .map_err(|e| e.to_string())?;
+        .draw()?;
     let mut drawn = false;
     for s in series.iter().filter(|s| !s.points.is_empty()) {
         let color = s.color;
@@ -259,8 +258,7 @@ fn panel(
             .draw_series(LineSeries::new(
                 s.points.iter().copied(),
                 color.stroke_width(2),
-            ))
-            .map_err(|e| e.to_string())?
+            ))?
             .label(&s.name)
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
         drawn = true;
@@ -272,8 +270,7 @@ fn panel(
         );
         let style = TextStyle::from((FAMILY, 20)).pos(text_anchor_center());
         chart
-            .draw_series(std::iter::once(Text::new("no data yet", middle, style)))
-            .map_err(|e| e.to_string())?;
+            .draw_series(std::iter::once(Text::new("no data yet", middle, style)))?;
         return Ok(());
     }
     chart
@@ -282,7 +279,6 @@ fn panel(
         .border_style(BLACK)
         .label_font((FAMILY, 14))
         .draw()
-        .map_err(|e| e.to_string())
 }
 
 /// A tick label with as many decimals as an axis spanning `span` needs.

@@ -6,7 +6,7 @@
 
 use std::borrow::BorrowMut;
 
-use crate::evaluator::Evaluator;
+use crate::evaluators::Evaluator;
 use crate::game::Game;
 
 use super::{Search, SearchError};
@@ -67,15 +67,15 @@ impl<G: Game> Leaves<G> {
 
 /// Leaves with room for the evaluator's answers.
 #[derive(Debug)]
-pub(crate) struct Batch<G> {
+pub(crate) struct LeafBatch<G> {
     pub leaves: Leaves<G>,
     pub priors: Vec<f32>,
     pub values: Vec<f32>,
 }
 
-impl<G> Default for Batch<G> {
+impl<G> Default for LeafBatch<G> {
     fn default() -> Self {
-        Batch {
+        LeafBatch {
             leaves: Leaves::default(),
             priors: Vec::new(),
             values: Vec::new(),
@@ -83,7 +83,7 @@ impl<G> Default for Batch<G> {
     }
 }
 
-impl<G: Game> Batch<G> {
+impl<G: Game> LeafBatch<G> {
     /// Runs the evaluator on all the leaves (nothing when there are none).
     pub fn evaluate<E: Evaluator<G> + ?Sized>(&mut self, evaluator: &mut E, num_actions: usize) {
         let n = self.leaves.len();
@@ -103,7 +103,7 @@ impl<G: Game> Batch<G> {
 /// configuration (one action-space size). Each gathers up to its own `leaves_per_batch`.
 #[derive(Debug)]
 pub struct SearchPool<G> {
-    batch: Batch<G>,
+    batch: LeafBatch<G>,
     /// (search index, first leaf, leaf count) of every search that gathered this step.
     spans: Vec<(usize, usize, usize)>,
 }
@@ -111,7 +111,7 @@ pub struct SearchPool<G> {
 impl<G> Default for SearchPool<G> {
     fn default() -> Self {
         SearchPool {
-            batch: Batch::default(),
+            batch: LeafBatch::default(),
             spans: Vec::new(),
         }
     }

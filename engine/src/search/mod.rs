@@ -34,7 +34,7 @@ use std::time::Instant;
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use crate::evaluator::Evaluator;
+use crate::evaluators::Evaluator;
 use crate::game::{Action, Game, Player};
 
 pub use analysis::MoveStats;
@@ -44,7 +44,7 @@ pub use error::SearchError;
 pub use result::SearchResult;
 pub use tree::Proof;
 
-use batch::Batch;
+use batch::LeafBatch;
 use gumbel::GumbelRoot;
 use tree::{FLIP, ROOT, SEEN, Tree};
 
@@ -94,7 +94,7 @@ pub struct Search<G: Game> {
     gumbel: GumbelRoot,
     floats: Vec<f32>,
     /// The batch [`Search::run`] evaluates.
-    batch: Batch<G>,
+    batch: LeafBatch<G>,
 }
 
 impl<G: Game> Search<G> {
@@ -119,7 +119,7 @@ impl<G: Game> Search<G> {
             legal_buf: Vec::new(),
             gumbel: GumbelRoot::default(),
             floats: Vec::new(),
-            batch: Batch::default(),
+            batch: LeafBatch::default(),
         };
         search.fresh_tree();
         Ok(search)
@@ -235,7 +235,7 @@ impl<G: Game> Search<G> {
 
     fn run_batches<E: Evaluator<G> + ?Sized>(
         &mut self,
-        batch: &mut Batch<G>,
+        batch: &mut LeafBatch<G>,
         evaluator: &mut E,
         go_on: &mut dyn FnMut(&Search<G>) -> bool,
     ) -> Result<(), SearchError> {

@@ -6,7 +6,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::evaluator::Evaluator;
+use crate::evaluators::Evaluator;
 use crate::game::{Action, Game, NotationError, Player, Shape, Status};
 use crate::symmetry::Symmetry;
 

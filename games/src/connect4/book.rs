@@ -22,6 +22,15 @@ const BOOK_TEXT: &str = include_str!("book.txt");
 /// orientation.
 struct Book(HashMap<u64, (i32, usize)>);
 
+/// A line of the book text that does not parse.
+#[derive(Debug, thiserror::Error)]
+#[error("opening book line {line}: {why}: {text:?}")]
+struct BookError {
+    line: usize,
+    why: String,
+    text: String,
+}
+
 fn book() -> &'static Book {
     static BOOK: OnceLock<Book> = OnceLock::new();
     BOOK.get_or_init(|| Book::parse(BOOK_TEXT).expect("the embedded opening book is valid"))
@@ -29,25 +38,29 @@ fn book() -> &'static Book {
 
 impl Book {
     /// Reads the book text; an error names the first bad line.
-    fn parse(text: &str) -> Result<Book, String> {
+    fn parse(text: &str) -> Result<Book, BookError> {
         let mut entries = HashMap::new();
         for (n, line) in text.lines().enumerate() {
             let line = line.trim();
             if line.is_empty() || line.starts_with('#') {
                 continue;
             }
-            let bad = |why: &str| format!("opening book line {}: {why}: {line:?}", n + 1);
-            let [moves, score, column] = line.split_whitespace().collect::<Vec<_>>()[..] else {
-                return Err(bad("expected moves, score and column"));
+            let bad = |why: String| BookError {
+                line: n + 1,
+                why,
+                text: line.into(),
             };
-            let game = Connect4::from_moves(moves).map_err(|e| bad(&e.to_string()))?;
-            let score: i32 = score.parse().map_err(|_| bad("bad score"))?;
+            let [moves, score, column] = line.split_whitespace().collect::<Vec<_>>()[..] else {
+                return Err(bad("expected moves, score and column".into()));
+            };
+            let game = Connect4::from_moves(moves).map_err(|e| bad(e.to_string()))?;
+            let score: i32 = score.parse().map_err(|_| bad("bad score".into()))?;
             let column = match column.parse::<usize>() {
                 Ok(c) if (1..=WIDTH).contains(&c) => c - 1,
-                _ => return Err(bad("bad column")),
+                _ => return Err(bad("bad column".into())),
             };
             if game.board().moves != BOOK_PLY {
-                return Err(bad("wrong number of stones"));
+                return Err(bad("wrong number of stones".into()));
             }
             let (key, mirrored) = symmetric_key(game.key());
             let column = if mirrored { WIDTH - 1 - column } else { column };
@@ -124,7 +137,7 @@ mod tests {
 
     #[test]
     fn bad_lines_are_named() {
-        let error = |text: &str| Book::parse(text).err().unwrap();
+        let error = |text: &str| Book::parse(text).err().unwrap().to_string();
         assert!(error("# header\n4444 1\n").contains("line 2"));
         assert!(error("4444 1 8\n").contains("bad column"));
         assert!(error("444 1 4\n").contains("wrong number of stones"));

@@ -2,7 +2,6 @@
 //! compiled in from the repository's `data/connect4/` so the binaries need no data directory.
 //! `data/connect4/README.md` gives the line format and the score convention.
 
-use std::fmt;
 use std::path::Path;
 
 use super::Connect4;
@@ -28,17 +27,11 @@ pub struct PonsPosition {
     pub score: i32,
 }
 
-/// A line of a set that does not parse.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// A set that is unknown or cannot be read, or a line of one that does not parse; the message
+/// names the set and the line.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
 pub struct PonsError(pub String);
-
-impl fmt::Display for PonsError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for PonsError {}
 
 macro_rules! set {
     ($file:literal, $label:literal) => {

@@ -1,7 +1,5 @@
 //! The configuration of a Go game and its validation.
 
-use std::fmt;
-
 use serde::{Deserialize, Serialize};
 
 /// The smallest board accepted.
@@ -55,23 +53,29 @@ impl GoInputs {
         *self == GoInputs::default()
     }
 
-    /// Why these inputs are unusable, if they are: one line.
-    pub fn check(&self) -> Result<(), String> {
+    /// Why these inputs are unusable, if they are.
+    pub fn check(&self) -> Result<(), InputsError> {
         if !(self.komi_spread.is_finite() && self.komi_spread >= 0.0) {
-            return Err(format!(
-                "inputs.komi_spread {} is not a number >= 0",
-                self.komi_spread
-            ));
+            return Err(InputsError::KomiSpread(self.komi_spread));
         }
         if self.komi_spread > 0.0 && !self.komi {
-            return Err(
-                "inputs.komi_spread needs inputs.komi: a network that cannot see komi \
-                        cannot learn several"
-                    .into(),
-            );
+            return Err(InputsError::SpreadWithoutKomi);
         }
         Ok(())
     }
+}
+
+/// Why [`GoInputs`] are unusable; one line.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InputsError {
+    /// A spread that is negative or not a number.
+    #[error("inputs.komi_spread {0} is not a number >= 0")]
+    KomiSpread(f32),
+    /// A spread of komi the network cannot see.
+    #[error(
+        "inputs.komi_spread needs inputs.komi: a network that cannot see komi cannot learn several"
+    )]
+    SpreadWithoutKomi,
 }
 
 impl Default for GoConfig {
@@ -87,17 +91,25 @@ impl Default for GoConfig {
     }
 }
 
-/// Why a [`GoConfig`] is unusable.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct GoConfigError(pub String);
-
-impl fmt::Display for GoConfigError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "invalid Go configuration: {}", self.0)
-    }
+/// Why a [`GoConfig`] is unusable; one line.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GoConfigError {
+    /// A board size out of range.
+    #[error("invalid Go configuration: size {0} is not in {MIN_SIZE}..={MAX_SIZE}")]
+    Size(usize),
+    /// A komi that is no number.
+    #[error("invalid Go configuration: komi {0} is not a finite number")]
+    Komi(f32),
+    /// A ply cap of zero.
+    #[error("invalid Go configuration: max_plies must be at least 1")]
+    NoPlies,
+    /// An encoding history out of range.
+    #[error("invalid Go configuration: history {0} is not in 1..={MAX_HISTORY}")]
+    History(usize),
+    /// Unusable extra inputs.
+    #[error("invalid Go configuration: {0}")]
+    Inputs(#[from] InputsError),
 }
-
-impl std::error::Error for GoConfigError {}
 
 impl GoConfig {
     /// The default configuration on an `size` x `size` board.
@@ -110,26 +122,19 @@ impl GoConfig {
 
     /// Checks every field, with a one-line message for the first bad one.
     pub fn validate(&self) -> Result<(), GoConfigError> {
-        let bad = |msg: String| Err(GoConfigError(msg));
         if !(MIN_SIZE..=MAX_SIZE).contains(&self.size) {
-            return bad(format!(
-                "size {} is not in {MIN_SIZE}..={MAX_SIZE}",
-                self.size
-            ));
+            return Err(GoConfigError::Size(self.size));
         }
         if !self.komi.is_finite() {
-            return bad(format!("komi {} is not a finite number", self.komi));
+            return Err(GoConfigError::Komi(self.komi));
         }
         if self.max_plies == Some(0) {
-            return bad("max_plies must be at least 1".into());
+            return Err(GoConfigError::NoPlies);
         }
         if !(1..=MAX_HISTORY).contains(&self.history) {
-            return bad(format!(
-                "history {} is not in 1..={MAX_HISTORY}",
-                self.history
-            ));
+            return Err(GoConfigError::History(self.history));
         }
-        self.inputs.check().map_err(GoConfigError)
+        Ok(self.inputs.check()?)
     }
 
     /// The ply cap in force: `max_plies`, or `3 * size * size` when it is `None`.

@@ -29,7 +29,7 @@ use rzero_engine::oracle::Oracle;
 use rzero_engine::{Action, Game, Player, Status};
 
 use board::{BLACK, Board, EMPTY, NONE, WHITE};
-pub use config::{GoConfig, GoConfigError, GoInputs, MAX_HISTORY, MAX_SIZE, MIN_SIZE};
+pub use config::{GoConfig, GoConfigError, GoInputs, InputsError, MAX_HISTORY, MAX_SIZE, MIN_SIZE};
 pub use final_status::{FinalStatus, PLAYOUTS};
 use history::{PastBoards, Positions};
 

@@ -105,7 +105,7 @@ fn go_inputs(inputs: &GoInputs) -> Result<(), Invalid> {
     inputs.check().map_err(|why| Invalid {
         key: "game.inputs",
         value: format!("{inputs:?}"),
-        rule: why,
+        rule: why.to_string(),
     })
 }
 

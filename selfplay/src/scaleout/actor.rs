@@ -10,10 +10,11 @@ use rzero_engine::hash::fnv1a64;
 use rzero_engine::network::{InferenceNet, NetConfig, Trainer, checkpoint};
 use rzero_engine::oracle::Oracle;
 use rzero_engine::run::RunState;
+use rzero_games::WithGame;
 
 use super::lease::hostname;
 use super::{ACTOR_CHUNKS, chunk_name, is_actor_id, now_ms};
-use crate::app::{ForGame, for_game};
+use crate::app::for_game;
 use crate::budget::Budget;
 use crate::config::Config;
 use crate::error::Error;
@@ -124,10 +125,12 @@ struct Playing {
     version: u64,
 }
 
-impl ForGame for Actor {
-    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+impl<G: Oracle> WithGame<G> for Actor {
+    type Output = Result<(), Error>;
+
+    fn run(self, game: G) -> Result<(), Error> {
         let config = &self.config;
-        let net_config = NetConfig::for_game(game, config.network);
+        let net_config = NetConfig::for_game(&game, config.network);
         let lr = config.training.learning_rate;
         let initial = Trainer::new(net_config, train_config(config, lr), config.run.seed)
             .map_err(TrainError::from)?
@@ -137,7 +140,7 @@ impl ForGame for Actor {
             net: initial,
             version: 0,
         };
-        let played = self.play(game, &net_config, &mut playing);
+        let played = self.play(&game, &net_config, &mut playing);
         if self.options.cache.is_none() {
             let _ = std::fs::remove_dir_all(self.cache()); // a temporary folder of ours
         }

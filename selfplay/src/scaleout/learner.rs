@@ -11,11 +11,12 @@ use std::time::Duration;
 use rzero_engine::hash::fnv1a64;
 use rzero_engine::oracle::Oracle;
 use rzero_engine::run::RunDir;
+use rzero_games::WithGame;
 
 use super::Ingest;
 use super::lease::Lease;
 use super::mirror::{Mirror, fetch_run, upload};
-use crate::app::{ForGame, for_game, train_step};
+use crate::app::{for_game, train_step};
 use crate::config::{self, Config, Overrides};
 use crate::error::Error;
 use crate::iteration::AlphaZeroStep;
@@ -194,8 +195,10 @@ struct Learner {
     visible: bool,
 }
 
-impl ForGame for Learner {
-    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+impl<G: Oracle> WithGame<G> for Learner {
+    type Output = Result<(), Error>;
+
+    fn run(self, game: G) -> Result<(), Error> {
         let Learner {
             session,
             store,
@@ -206,10 +209,10 @@ impl ForGame for Learner {
         let checkpoint = session.run.state_checkpoint(&session.state)?;
         let next = session.state.iteration;
         let ingest = Ingest::new(store.clone(), &session.run, next, max_staleness)?;
-        let step = AlphaZeroStep::new(game, &session.config, checkpoint.as_deref())?
+        let step = AlphaZeroStep::new(&game, &session.config, checkpoint.as_deref())?
             .with_source(Box::new(ingest));
         let mut mirror = Mirror { store, lease };
-        train_step(game, session, step, &mut mirror, visible)?;
+        train_step(&game, session, step, &mut mirror, visible)?;
         mirror.lease.release()
     }
 }
