@@ -106,8 +106,8 @@ fn network_md_gpu_build_command_selects_the_binaries() {
         .find(|span| span.starts_with("cargo build") && span.contains("--features wgpu"))
         .expect("docs/network.md gives the GPU build command");
     for krate in ["selfplay", "arena"] {
-        let selected = command.contains("--workspace")
-            || command.contains(&format!("-p rzero-{krate}"));
+        let selected =
+            command.contains("--workspace") || command.contains(&format!("-p rzero-{krate}"));
         assert!(selected, "`{command}` does not build {krate}'s binaries");
         let manifest = read(&format!("{krate}/Cargo.toml"));
         assert!(manifest.contains("[[bin]]"), "{krate} has no binary");

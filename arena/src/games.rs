@@ -344,11 +344,12 @@ pub fn choose(
 pub fn from_config(name: &str, config: &serde_json::Value) -> Result<GameChoice, GameError> {
     match name.parse()? {
         GameKind::Go => {
-            let go = serde_json::from_value(config.clone()).map_err(|source| GameError::Config {
-                game: name.into(),
-                config: config.clone(),
-                source,
-            })?;
+            let go =
+                serde_json::from_value(config.clone()).map_err(|source| GameError::Config {
+                    game: name.into(),
+                    config: config.clone(),
+                    source,
+                })?;
             Ok(GameChoice::new(GameKind::Go, go)?)
         }
         kind => choose(kind, None, None),

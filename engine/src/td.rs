@@ -99,7 +99,8 @@ impl ValueTable {
             values,
         };
         let bytes = serde_json::to_vec(&file).map_err(TableError::Encode)?;
-        crate::atomic::write(path, &bytes).map_err(|source| TableError::Write {
+        crate::atomic::write(path, &bytes).map_err(|source| TableError::Io {
+            doing: "write",
             path: path.to_owned(),
             source,
         })
@@ -108,14 +109,16 @@ impl ValueTable {
     /// Reads a table saved for `game_name`; returns it with the number of games that trained it.
     pub fn load(path: &Path, game_name: &str) -> Result<(ValueTable, u64), TableError> {
         let path_buf = || path.to_owned();
-        let bytes = std::fs::read(path).map_err(|source| TableError::Read {
+        let bytes = std::fs::read(path).map_err(|source| TableError::Io {
+            doing: "read",
             path: path_buf(),
             source,
         })?;
-        let file: TableFile = serde_json::from_slice(&bytes).map_err(|source| TableError::Parse {
-            path: path_buf(),
-            source,
-        })?;
+        let file: TableFile =
+            serde_json::from_slice(&bytes).map_err(|source| TableError::Parse {
+                path: path_buf(),
+                source,
+            })?;
         if file.format != FORMAT {
             return Err(TableError::Format {
                 path: path_buf(),
@@ -144,17 +147,11 @@ impl ValueTable {
 /// Why a table cannot be saved or loaded; one line, naming the file.
 #[derive(Debug, thiserror::Error)]
 pub enum TableError {
-    /// The file cannot be read.
-    #[error("cannot read {}: {source}", path.display())]
-    Read {
-        /// The table file.
-        path: PathBuf,
-        /// The OS error.
-        source: std::io::Error,
-    },
-    /// The file cannot be written.
-    #[error("cannot write {}: {source}", path.display())]
-    Write {
+    /// The file cannot be read or written.
+    #[error("cannot {doing} {}: {source}", path.display())]
+    Io {
+        /// `read` or `write`.
+        doing: &'static str,
         /// The table file.
         path: PathBuf,
         /// The OS error.

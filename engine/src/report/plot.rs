@@ -45,7 +45,8 @@ struct Series {
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 /// What drawing on an [`Area`] returns.
-type Drawn = Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
+type Drawn =
+    Result<(), DrawingAreaErrorKind<<BitMapBackend<'static> as DrawingBackend>::ErrorType>>;
 /// What a chart's x axis shows.
 type XAxis = fn(&IterationMetrics) -> f64;
 
@@ -269,8 +270,7 @@ fn panel(
             (y_range.start + y_range.end) / 2.0,
         );
         let style = TextStyle::from((FAMILY, 20)).pos(text_anchor_center());
-        chart
-            .draw_series(std::iter::once(Text::new("no data yet", middle, style)))?;
+        chart.draw_series(std::iter::once(Text::new("no data yet", middle, style)))?;
         return Ok(());
     }
     chart
