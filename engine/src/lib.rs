@@ -5,10 +5,10 @@
 //!   errors, exit codes;
 //! - [`game`]: the [`Game`] trait every game implements;
 //! - [`hash`]: FNV-1a, the one stable hash (configurations, checksums);
-//! - [`evaluator`]: the batched [`Evaluator`] interface the search calls at its leaves;
+//! - [`evaluators`]: the batched [`Evaluator`] interface the search calls at its leaves, and
+//!   network-free evaluators (uniform priors, random rollouts);
 //! - [`symmetry`]: board symmetries for data augmentation;
 //! - [`search`]: Monte Carlo tree search (UCT, PUCT, Gumbel) over any game;
-//! - [`evaluators`]: network-free evaluators (uniform priors, random rollouts);
 //! - [`minimax`]: the exact solver of small games;
 //! - [`oracle`]: what a game knows exactly: solved benchmark positions and a perfect judge;
 //! - [`opening`]: random opening lines for matches and self-play;
@@ -24,7 +24,6 @@ pub mod bot;
 #[cfg(feature = "cli")]
 pub mod cli;
 pub mod contest;
-pub mod evaluator;
 pub mod evaluators;
 pub mod game;
 pub mod hash;
@@ -41,6 +40,6 @@ pub mod symmetry;
 pub mod td;
 pub mod zobrist;
 
-pub use evaluator::{Evaluator, Heads};
+pub use evaluators::{Evaluator, Heads};
 pub use game::{Action, Game, NotationError, Player, Shape, Status, legal_mask, parse_legal};
 pub use symmetry::Symmetry;

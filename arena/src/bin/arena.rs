@@ -26,8 +26,7 @@ use rzero_arena::analysis::ladder::{LadderOptions, run_ladder};
 use rzero_arena::analysis::review::{report, review_records, split_records, split_report};
 use rzero_arena::formats::ratings::ratings_table;
 use rzero_arena::formats::records::{GameRecord, count_agreement, read_merged};
-use rzero_arena::games::ArenaGame;
-use rzero_arena::games::GameChoice;
+use rzero_arena::games::{self, ArenaGame};
 use rzero_arena::matches::schedule::{Format, pairings};
 use rzero_arena::matches::{MatchOptions, MatchTask, SprtOptions};
 use rzero_arena::spec::parse_all;
@@ -202,7 +201,7 @@ fn main() -> ExitCode {
 
 fn play_match(args: MatchArgs, device: DeviceChoice) -> Result<(), Box<dyn Error>> {
     let kind = args.game.ok_or("--game is required")?;
-    let game = GameChoice::new(kind, args.size, args.komi)?;
+    let game = games::choose(kind, args.size, args.komi)?;
     let players = parse_all(&args.players)?;
     let device = device.open()?;
     let sprt = match &args.sprt {

@@ -11,11 +11,12 @@ use std::time::Duration;
 use rzero_engine::hash::fnv1a64;
 use rzero_engine::oracle::Oracle;
 use rzero_engine::run::RunDir;
+use rzero_games::WithGame;
 
 use super::Ingest;
 use super::lease::Lease;
 use super::mirror::{Mirror, fetch_run, upload};
-use crate::app::{ForGame, for_game, run_training_loop};
+use crate::app::{for_game, run_training_loop};
 use crate::config::{self, Config, Overrides};
 use crate::error::Error;
 use crate::iteration::AlphaZero;
@@ -194,8 +195,10 @@ struct Learner {
     visible: bool,
 }
 
-impl ForGame for Learner {
-    fn run<G: Oracle>(self, game: &G) -> Result<(), Error> {
+impl<G: Oracle> WithGame<G> for Learner {
+    type Output = Result<(), Error>;
+
+    fn run(self, game: G) -> Result<(), Error> {
         let Learner {
             training_run,
             store,
@@ -206,10 +209,10 @@ impl ForGame for Learner {
         let checkpoint = training_run.run.state_checkpoint(&training_run.state)?;
         let next = training_run.state.iteration;
         let ingest = Ingest::new(store.clone(), &training_run.run, next, max_staleness)?;
-        let alphazero = AlphaZero::new(game, &training_run.config, checkpoint.as_deref())?
+        let alphazero = AlphaZero::new(&game, &training_run.config, checkpoint.as_deref())?
             .with_source(Box::new(ingest));
         let mut mirror = Mirror { store, lease };
-        run_training_loop(game, training_run, alphazero, &mut mirror, visible)?;
+        run_training_loop(&game, training_run, alphazero, &mut mirror, visible)?;
         mirror.lease.release()
     }
 }
