@@ -24,7 +24,7 @@ use burn::tensor::{Bool, Device, Tensor, TensorData};
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 use rzero_engine::Shape;
-use rzero_engine::network::model::ConvBn;
+use rzero_engine::network::layers::ConvBn;
 use rzero_engine::network::{
     Batch, InferenceNet, Isa, Net, NetConfig, NetSize, TrainConfig, Trainer,
 };

@@ -66,7 +66,11 @@ impl<G: Game> Step<G> for FakeStep {
     fn save_checkpoint(&self, dir: &Path) -> Result<(), TrainError> {
         fs::write(dir.join("model.txt"), "weights").map_err(|e| TrainError::Checkpoint {
             path: dir.to_owned(),
-            source: rzero_engine::network::NetError(e.to_string()),
+            source: rzero_engine::network::NetError::Io {
+                what: "write",
+                path: dir.join("model.txt"),
+                source: e.into(),
+            },
         })
     }
 }

@@ -100,37 +100,55 @@ pub fn save(
     // `valid` merges pending batch-norm statistics, which a plain visit of a training net misses.
     net.valid()
         .save_into(&mut store)
-        .map_err(|e| NetError(format!("cannot serialise weights: {e}")))?;
-    let weights = store
-        .get_bytes()
-        .map_err(|e| NetError(format!("cannot serialise weights: {e}")))?;
+        .map_err(|e| serialise("weights", e))?;
+    let weights = store.get_bytes().map_err(|e| serialise("weights", e))?;
     let mut meta = meta.clone();
     meta.weights_hash = format!("{:016x}", fnv1a64(&weights));
-    let meta_json = serde_json::to_vec_pretty(&meta)
-        .map_err(|e| NetError(format!("cannot serialise checkpoint metadata: {e}")))?;
+    let meta_json =
+        serde_json::to_vec_pretty(&meta).map_err(|e| serialise("checkpoint metadata", e))?;
     let optimizer = optimizer
         .map(|o| o.into_bytes())
         .transpose()
-        .map_err(|e| NetError(format!("cannot serialise optimizer state: {e}")))?;
+        .map_err(|e| serialise("optimizer state", e))?;
     let mut files: Vec<(&str, &[u8])> = vec![(WEIGHTS_FILE, &weights), (META_FILE, &meta_json)];
     if let Some(bytes) = &optimizer {
         files.push((OPTIMIZER_FILE, bytes));
     }
-    write_dir_atomically(dir, &files)
-        .map_err(|e| NetError(format!("cannot write checkpoint {}: {e}", dir.display())))
+    write_dir_atomically(dir, &files).map_err(io("write checkpoint", dir))
+}
+
+fn serialise(what: &'static str, why: impl std::fmt::Display) -> NetError {
+    NetError::Serialise {
+        what,
+        why: why.to_string(),
+    }
+}
+
+/// Wraps an I/O error on `path` while doing `what`.
+fn io(what: &'static str, path: &Path) -> impl FnOnce(std::io::Error) -> NetError {
+    let path = path.to_owned();
+    move |source| NetError::Io {
+        what,
+        path,
+        source: source.into(),
+    }
+}
+
+/// Marks `path` (a file of kind `what`) corrupt for a reason.
+fn corrupt(what: &'static str, path: &Path) -> impl Fn(String) -> NetError {
+    let path = path.to_owned();
+    move |why| NetError::Corrupt {
+        what,
+        path: path.clone(),
+        why,
+    }
 }
 
 /// Reads a checkpoint's metadata.
 pub fn read_meta(dir: &Path) -> Result<CheckpointMeta, NetError> {
     let path = dir.join(META_FILE);
-    let text = fs::read(&path)
-        .map_err(|e| NetError(format!("cannot read checkpoint {}: {e}", path.display())))?;
-    serde_json::from_slice(&text).map_err(|e| {
-        NetError(format!(
-            "corrupt checkpoint metadata {}: {e}",
-            path.display()
-        ))
-    })
+    let text = fs::read(&path).map_err(io("read checkpoint", &path))?;
+    serde_json::from_slice(&text).map_err(|e| corrupt("checkpoint metadata", &path)(e.to_string()))
 }
 
 /// Loads the checkpoint at `dir` onto `device` (no autodiff), checking that it was made for
@@ -159,10 +177,10 @@ pub fn resume<G: Game>(
 ) -> Result<(Trainer, CheckpointMeta), NetError> {
     let (net, meta) = load(dir, game, expected, device)?;
     let path = dir.join(OPTIMIZER_FILE);
-    let corrupt = |e: String| NetError(format!("corrupt optimizer state {}: {e}", path.display()));
+    let corrupt = corrupt("optimizer state", &path);
     let optim = match fs::read(&path) {
         Ok(bytes) => {
-            check_optimizer_state(&bytes).map_err(corrupt)?;
+            check_optimizer_state(&bytes).map_err(&corrupt)?;
             Some(
                 config
                     .build_optimizer()
@@ -171,7 +189,7 @@ pub fn resume<G: Game>(
             )
         }
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
-        Err(e) => return Err(NetError(format!("cannot read {}: {e}", path.display()))),
+        Err(e) => return Err(io("read", &path)(e)),
     };
     let trainer = Trainer::from_parts(net, config, optim, meta.step)?;
     Ok((trainer, meta))
@@ -207,21 +225,21 @@ fn check_optimizer_state(bytes: &[u8]) -> Result<(), String> {
 /// checkpoint, or one whose configuration this game cannot read back exactly.
 pub fn trained_config<G: Game>(meta: &CheckpointMeta) -> Result<G::Config, NetError> {
     if meta.game != G::NAME {
-        return Err(NetError(format!(
+        return Err(NetError::Mismatch(format!(
             "checkpoint is for {}, not {}",
             meta.game,
             G::NAME
         )));
     }
     let stored: G::Config = serde_json::from_value(meta.game_config.clone()).map_err(|e| {
-        NetError(format!(
+        NetError::Mismatch(format!(
             "checkpoint's {} config {} is unreadable: {e}",
             meta.game, meta.game_config
         ))
     })?;
     // A stored config that does not serialize back to itself has fields this game lacks.
     if serde_json::to_value(&stored).ok().as_ref() != Some(&meta.game_config) {
-        return Err(NetError(format!(
+        return Err(NetError::Mismatch(format!(
             "checkpoint is for {} with config {}, which this build does not know",
             meta.game, meta.game_config
         )));
@@ -238,7 +256,7 @@ pub fn check_meta<G: Game>(
     let stored = trained_config::<G>(meta)?;
     if G::network_key(&stored) != G::network_key(game.config()) {
         let config = serde_json::to_value(game.config()).unwrap_or(serde_json::Value::Null);
-        return Err(NetError(format!(
+        return Err(NetError::Mismatch(format!(
             "checkpoint is for {} with config {}, not {}",
             meta.game, meta.game_config, config
         )));
@@ -280,14 +298,13 @@ pub fn check_architecture(found: &NetConfig, expected: &NetConfig) -> Result<(),
     } else {
         return Ok(());
     };
-    Err(NetError(message))
+    Err(NetError::Mismatch(message))
 }
 
 fn load_weights(dir: &Path, meta: &CheckpointMeta, device: &Device) -> Result<Net, NetError> {
     let path = dir.join(WEIGHTS_FILE);
-    let corrupt = |why: String| NetError(format!("corrupt weights file {}: {why}", path.display()));
-    let bytes = fs::read(&path)
-        .map_err(|e| NetError(format!("cannot read weights file {}: {e}", path.display())))?;
+    let corrupt = corrupt("weights file", &path);
+    let bytes = fs::read(&path).map_err(io("read weights file", &path))?;
     let hash = format!("{:016x}", fnv1a64(&bytes));
     if hash != meta.weights_hash {
         return Err(corrupt(format!(
@@ -296,7 +313,7 @@ fn load_weights(dir: &Path, meta: &CheckpointMeta, device: &Device) -> Result<Ne
             bytes.len()
         )));
     }
-    meta.net.validate().map_err(corrupt)?;
+    meta.net.validate().map_err(&corrupt)?;
     // The seed is irrelevant: every tensor is overwritten by the file.
     let mut net = Net::new(&meta.net, 0, device);
     // Partial: a missing tensor comes back in `result` (one line below), not as a long summary.

@@ -1,7 +1,7 @@
 //! Where the network runs: the device a person names (`--device`, a run's `run.device`) and the
 //! Burn [`Device`] it opens.
 //!
-//! `cpu` is Burn's Flex backend, where inference runs rzero's own kernels ([`super::fused`]).
+//! `cpu` is Burn's Flex backend, where inference runs rzero's own kernels ([`super::infer`]).
 //! The others are Burn's CubeCL backends, each compiled in by the Cargo feature of its name
 //! (`wgpu` brings `wgpu` and `vulkan`), all off by default: a name is always understood, and
 //! opening a device the binary was built without says which feature it needs.

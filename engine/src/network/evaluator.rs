@@ -9,7 +9,7 @@ use crate::symmetry::Symmetry;
 
 use super::cache::EvalCache;
 use super::error::NetError;
-use super::fused::InferenceNet;
+use super::infer::InferenceNet;
 
 /// Which of the game's symmetries a [`NetEvaluator`] shows the network a position under (the
 /// symmetry is undone on the priors).
@@ -105,7 +105,7 @@ impl<G: Game> NetEvaluator<G> {
     /// Swaps in new weights (of the same architecture) and empties the cache.
     pub fn set_network(&mut self, net: InferenceNet) -> Result<(), NetError> {
         if net.config() != self.net.config() {
-            return Err(NetError(format!(
+            return Err(NetError::Mismatch(format!(
                 "new network has {}, the evaluator runs {}",
                 net.config().describe_tower(),
                 self.net.config().describe_tower()
@@ -239,7 +239,7 @@ impl<G: Game> Evaluator<G> for NetEvaluator<G> {
         for (pos, dst) in positions.iter().zip(self.input.chunks_exact_mut(len)) {
             pos.encode(dst);
         }
-        self.net.heads(&self.input, positions.len())
+        self.net.auxiliary_heads(&self.input, positions.len())
     }
 }
 
@@ -248,7 +248,7 @@ pub fn check_fits<G: Game>(net: &InferenceNet, game: &G) -> Result<(), NetError>
     let c = net.config();
     let shape = game.shape();
     if c.input != shape || c.num_actions != game.num_actions() {
-        return Err(NetError(format!(
+        return Err(NetError::Mismatch(format!(
             "network takes {}x{}x{} inputs and {} actions, {} has {}x{}x{} and {}",
             c.input.planes,
             c.input.height,

@@ -3,12 +3,18 @@
 //! Activations are kept as a `[N * H * W, C]` matrix (one row per board cell, cells of a position
 //! contiguous). A 3x3 convolution gathers, for every cell, the rows of its nine neighbours (a
 //! zero row off the board) into a `[rows, 9 * C]` matrix and multiplies it by the `[9 * C, C_out]`
-//! weight matrix; a 1x1 convolution is a plain product. Measured on the CPU backend, this runs the
-//! tower about 1.5x faster than its per-image convolution kernel, because each layer is one large
-//! matrix product; it is made of ordinary tensor ops, so any device runs it and autodiff trains
-//! it. Batch norm over rows normalises per channel, exactly as over NCHW images. On the CPU the
-//! rows go through in cache-sized chunks; on a GPU in chunks as large as a device buffer allows.
+//! weight matrix; a 1x1 convolution is a plain product. Each layer is one large matrix product
+//! instead of one per image (`docs/performance.md` compares the two), made of ordinary tensor
+//! ops, so any device runs it and autodiff trains it.
+//! Batch norm over rows normalises per channel, exactly as over NCHW images. On the CPU the rows
+//! go through in cache-sized chunks; on a GPU in chunks as large as a device buffer allows.
+//!
+//! [`RowConv`] and [`RowLinear`] are the two kinds of layer the Burn tensor program runs, so the
+//! trainable net ([`ConvBn`], Burn's `Linear`) and the folded inference net share one forward
+//! pass ([`super::model`]).
 
+use burn::module::{Module, Param};
+use burn::nn::{BatchNorm, Linear};
 use burn::tensor::{Device, Int, Tensor, TensorData};
 
 use super::config::NetConfig;
@@ -191,4 +197,75 @@ pub fn add_per_position(h: Tensor<2>, bias: Tensor<2>) -> Tensor<2> {
     let n = bias.dims()[0];
     let per_position = h.reshape([n, rows / n.max(1), c]);
     (per_position + bias.unsqueeze_dim::<3>(1)).reshape([rows, c])
+}
+
+/// A convolution of channels-last rows, as the Burn tensor program runs it.
+pub trait RowConv {
+    /// The convolution of `x` (`[n * cells, C_in]` rows of `taps.len()` positions), with its
+    /// bias or batch norm: `[n * cells, C_out]`.
+    fn forward(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2>;
+}
+
+/// A linear layer of `[rows, in]` to `[rows, out]`, as the Burn tensor program runs it.
+pub trait RowLinear {
+    /// `x` times the weights, plus the bias.
+    fn forward(&self, x: Tensor<2>) -> Tensor<2>;
+}
+
+impl RowLinear for Linear {
+    fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        Linear::forward(self, x)
+    }
+}
+
+/// A convolution without bias followed by batch normalisation: the trainable net's convolution.
+#[derive(Module, Debug)]
+pub struct ConvBn {
+    /// Convolution weights `[out, in, k, k]`, k = 1 or 3 (no bias: the norm's shift replaces it).
+    pub weight: Param<Tensor<4>>,
+    /// Batch norm over the convolution's output channels.
+    pub bn: BatchNorm,
+}
+
+impl RowConv for ConvBn {
+    fn forward(&self, x: Tensor<2>, taps: &Taps) -> Tensor<2> {
+        let weight = self.weight.val();
+        let y = if weight.dims()[2] == 1 {
+            x.matmul(weight_matrix(weight))
+        } else {
+            taps.conv3x3(x, &weight_matrix(weight))
+        };
+        batch_norm_rows(&self.bn, y)
+    }
+}
+
+/// Batch norm of `[rows, C]` activations over the rows. On an autodiff device it normalises with
+/// the batch statistics and updates the running ones (momentum as in [`BatchNorm`], unbiased
+/// running variance); elsewhere it applies the running statistics. Written out here because the
+/// generic kernel transposes its input to channels-first twice per pass.
+pub fn batch_norm_rows(bn: &BatchNorm, x: Tensor<2>) -> Tensor<2> {
+    let gamma = bn.gamma.val().unsqueeze::<2>();
+    let beta = bn.beta.val().unsqueeze::<2>();
+    if !x.device().is_autodiff() {
+        let var = bn.running_var.value().unsqueeze::<2>();
+        let scale = gamma * (var + bn.epsilon).sqrt().recip();
+        let shift = beta - bn.running_mean.value().unsqueeze::<2>() * scale.clone();
+        return x * scale + shift;
+    }
+    let rows = x.dims()[0] as f64;
+    let mean = x.clone().mean_dim(0);
+    let centered = x - mean.clone();
+    let var = centered.clone().square().mean_dim(0);
+    let scale = (var.clone() + bn.epsilon).sqrt().recip() * gamma;
+    let update = |state: &burn::module::RunningState<Tensor<1>>, batch: Tensor<2>| {
+        let old = state.value_sync();
+        let new = batch
+            .detach()
+            .reshape([old.dims()[0]])
+            .to_device(&old.device());
+        state.update(old * (1.0 - bn.momentum) + new * bn.momentum);
+    };
+    update(&bn.running_mean, mean);
+    update(&bn.running_var, var * (rows / (rows - 1.0).max(1.0)));
+    centered * scale + beta
 }

@@ -2,11 +2,13 @@
 //!
 //! - [`config`]: the architecture ([`NetSize`] chosen by the user, [`NetConfig`] with the game's
 //!   shapes) and its FLOP count;
-//! - [`model`]: the trainable [`Net`];
-//! - [`layers`]: convolutions as matrix products on channels-last rows;
-//! - [`fused`]: [`InferenceNet`], the eval-mode net with batch norm folded into the convolutions,
-//!   run on the CPU by `cpu` (weights packed once, buffers reused) with the vector kernels of
-//!   `kernels` and the Winograd 3x3 convolutions of `winograd`;
+//! - [`layers`]: convolutions as matrix products on channels-last rows, and the trainable
+//!   convolution [`layers::ConvBn`];
+//! - [`desc`]: the net's layers listed once ([`desc::Layers`]) and its folded, backend-neutral
+//!   description ([`desc::HostNet`]);
+//! - [`model`]: the trainable [`Net`] and the forward pass of the Burn tensor program;
+//! - [`infer`]: [`InferenceNet`], the folded net on one of two peer backends: rzero's CPU
+//!   kernels, or the Burn tensor program on any other device;
 //! - [`evaluator`]: [`NetEvaluator`], the batched, masked, cached [`crate::Evaluator`];
 //! - [`train`]: the loss, optimizers and the [`Trainer`];
 //! - [`checkpoint`]: atomic checkpoint directories with checked metadata;
@@ -14,13 +16,15 @@
 //! - [`device`]: [`DeviceChoice`], the device a person names (`cpu`, `wgpu`, `cuda:1`), and
 //!   the Burn device it opens.
 //!
+//! Heads: the output heads (policy and value) are what the search reads; the auxiliary heads
+//! (KataGo's ownership and score) are training targets that only analysis reads.
+//!
 //! Models carry no backend type: the device is picked at run time (the CPU by default, a GPU
 //! backend where the binary was built with its feature), so a GPU build only changes the device
 //! passed in.
 //!
-//! Modules depend downwards only: `error`, `config` and `device` at the bottom, then `kernels`,
-//! `winograd`, `cpu`, `layers`, `model`, `fused`, `train`, `checkpoint`, and `cache` and
-//! `evaluator` on top.
+//! Modules depend downwards only: `config` and `device` at the bottom, then `error`, `layers`,
+//! `desc`, `model`, `infer`, `train`, `checkpoint`, and `cache` and `evaluator` on top.
 
 /// Burn, re-exported so dependents use the same version and features (for `Device`, tensors).
 pub use burn;
@@ -29,16 +33,14 @@ pub mod allocator;
 pub mod cache;
 pub mod checkpoint;
 pub mod config;
-mod cpu;
+pub mod desc;
 pub mod device;
 mod error;
 pub mod evaluator;
-pub mod fused;
-mod kernels;
+pub mod infer;
 pub mod layers;
 pub mod model;
 pub mod train;
-mod winograd;
 
 pub use allocator::tune_allocator;
 pub use cache::EvalCache;
@@ -47,8 +49,7 @@ pub use config::{NetConfig, NetSize};
 pub use device::{DeviceChoice, DeviceError};
 pub use error::NetError;
 pub use evaluator::{EvalOptions, NetEvaluator, SymmetryUse, masked_softmax};
-pub use fused::InferenceNet;
-pub use kernels::Isa;
+pub use infer::{InferenceNet, Isa};
 pub use model::Net;
 pub use train::{
     Batch, DEFAULT_OWNERSHIP_WEIGHT, DEFAULT_SCORE_WEIGHT, Losses, OptimizerKind, TrainConfig,

@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::config::NetConfig;
 use super::error::NetError;
-use super::fused::InferenceNet;
+use super::infer::InferenceNet;
 use super::layers::{Taps, host_vec, input_rows};
 use super::model::Net;
 
@@ -193,11 +193,11 @@ impl Batch {
             fields.push(("score", self.score.len(), n));
         }
         if n == 0 {
-            return Err(NetError("empty training batch".into()));
+            return Err(NetError::Batch("empty training batch".into()));
         }
         for (name, got, want) in fields {
             if got != want {
-                return Err(NetError(format!(
+                return Err(NetError::Batch(format!(
                     "batch of {n} has {got} {name} values, expected {want}"
                 )));
             }
@@ -205,12 +205,12 @@ impl Batch {
         let rows = self.mask.chunks_exact(a).zip(self.policy.chunks_exact(a));
         for (i, (mask, policy)) in rows.enumerate() {
             if !mask.contains(&true) {
-                return Err(NetError(format!(
+                return Err(NetError::Batch(format!(
                     "sample {i} of the batch has no legal move"
                 )));
             }
             if let Some(m) = (0..a).find(|&m| !mask[m] && policy[m] != 0.0) {
-                return Err(NetError(format!(
+                return Err(NetError::Batch(format!(
                     "sample {i} of the batch has policy target {} on illegal move {m}",
                     policy[m]
                 )));
@@ -273,7 +273,7 @@ impl Trainer {
         seed: u64,
         device: Device,
     ) -> Result<Trainer, NetError> {
-        net_config.validate().map_err(NetError)?;
+        net_config.validate().map_err(NetError::Config)?;
         let device = device.autodiff();
         let net = Net::new(&net_config, seed, &device);
         Trainer::from_parts(net, config, None, 0)
@@ -287,7 +287,7 @@ impl Trainer {
         optim: Option<ModuleOptimizer>,
         step: u64,
     ) -> Result<Trainer, NetError> {
-        config.validate().map_err(NetError)?;
+        config.validate().map_err(NetError::Config)?;
         let device = net
             .devices()
             .first()
@@ -310,10 +310,10 @@ impl Trainer {
         batch.check(&self.net.config)?;
         let (total, losses) = self.loss(batch);
         if !losses.total.is_finite() {
-            return Err(NetError(format!(
-                "training diverged at step {}: loss is {}",
-                self.step, losses.total
-            )));
+            return Err(NetError::Diverged {
+                step: self.step,
+                loss: losses.total,
+            });
         }
         let grads = GradientsParams::from_grads(total.backward(), &self.net);
         let lr = self.config.learning_rate;
@@ -416,7 +416,7 @@ impl Trainer {
             learning_rate,
             ..self.config
         };
-        config.validate().map_err(NetError)?;
+        config.validate().map_err(NetError::Config)?;
         self.config = config;
         Ok(())
     }

@@ -1,78 +1,27 @@
-//! The inference net packed for the CPU: weights laid out once at load time for the kernels in
-//! [`super::kernels`], the 3x3 tower run by [`super::winograd`], and every buffer reused across
-//! layers and calls (one set per thread).
+//! The CPU backend: the folded net ([`HostNet`]) packed once at load time for rzero's kernels
+//! ([`kernels`]), the 3x3 tower run by Winograd's F(2x2, 3x3) ([`winograd`]), and every buffer
+//! reused across layers and calls (one set per thread). It runs the output heads only.
 //!
 //! Activations are channels-last rows (`[positions * cells, C]`, channels padded to whole
-//! vectors with zeros that stay zero), as in [`super::layers`]. Per chunk of positions:
+//! vectors with zeros that stay zero), as in [`crate::network::layers`]. Per chunk of positions:
 //! the stem (a 3x3 convolution from few input planes, as one product over gathered
 //! neighbourhoods), the residual tower (bias, skip connection and ReLU applied as each output
-//! tile is written), both heads' 1x1 convolutions as one product, then the linear layers.
+//! tile is written), the output heads' 1x1 convolutions as one product, then their linear
+//! layers.
+
+mod kernels;
+mod winograd;
 
 use std::cell::RefCell;
 
-use super::config::NetConfig;
-use super::kernels::{Isa, LANES, Rows, Vector, matmul, padded};
-use super::winograd::{Conv3x3, TilePlan, Workspace, transform_weights};
+pub use self::kernels::Isa;
+use self::kernels::{LANES, Rows, Vector, matmul, padded};
+use self::winograd::{Conv3x3, TilePlan, Workspace, transform_weights};
+use crate::network::config::NetConfig;
+use crate::network::desc::{Block, HostConv, HostLinear, HostNet};
 
 /// Board cells per chunk of positions: each layer's activations stay in a core's cache.
 const CHUNK_CELLS: usize = 1024;
-
-/// A convolution with batch norm folded in, on the host: weights `[cout, cin, k, k]`, bias
-/// `[cout]`.
-#[derive(Clone, Debug)]
-pub struct HostConv {
-    /// Weights, `[cout, cin, k, k]`.
-    pub weight: Vec<f32>,
-    /// Bias, `[cout]`.
-    pub bias: Vec<f32>,
-    /// `[cout, cin, k, k]`.
-    pub dims: [usize; 4],
-}
-
-/// A linear layer on the host: weights `[in, out]`, bias `[out]`.
-#[derive(Clone, Debug)]
-pub struct HostLinear {
-    /// Weights, `[in, out]`.
-    pub weight: Vec<f32>,
-    /// Bias, `[out]`.
-    pub bias: Vec<f32>,
-    /// `[in, out]`.
-    pub dims: [usize; 2],
-}
-
-/// A folded network's layers on the host, as [`super::fused`] extracts them.
-pub struct HostNet {
-    /// The architecture.
-    pub config: NetConfig,
-    /// Stem convolution.
-    pub stem: HostConv,
-    /// Residual blocks' two convolutions.
-    pub blocks: Vec<(HostConv, HostConv)>,
-    /// Each block's global pooling layer (`[2C, C]`), where it has one.
-    pub pools: Vec<Option<HostLinear>>,
-    /// Policy head 1x1 convolution.
-    pub policy_conv: HostConv,
-    /// Value head 1x1 convolution.
-    pub value_conv: HostConv,
-    /// Policy head linear layer.
-    pub policy_fc: HostLinear,
-    /// Value head hidden layer.
-    pub value_fc: HostLinear,
-    /// Value head output layer.
-    pub value_out: HostLinear,
-    /// Ownership head 1x1 convolution, where the net has one (run by [`super::fused`]'s tensor
-    /// program only: the search never asks for it).
-    pub ownership: Option<HostConv>,
-    /// Score head output layer, where the net has one (likewise).
-    pub score_out: Option<HostLinear>,
-}
-
-impl HostNet {
-    /// Whether it has an auxiliary head (ownership or score).
-    pub fn has_heads(&self) -> bool {
-        self.ownership.is_some() || self.score_out.is_some()
-    }
-}
 
 /// A `[k, cols]` weight matrix (columns padded to whole vectors) and its bias.
 #[derive(Clone, Debug)]
@@ -108,7 +57,6 @@ impl Packed {
 }
 
 /// The network packed for the CPU kernels.
-#[derive(Clone)]
 pub struct CpuNet {
     isa: Isa,
     config: NetConfig,
@@ -118,12 +66,11 @@ pub struct CpuNet {
     stem: Packed,
     /// For each cell, its 3x3 neighbourhood's cells in (dy, dx) order (`u32::MAX` off the board).
     neighbours: Vec<[u32; 9]>,
-    blocks: Vec<(Conv3x3, Conv3x3)>,
-    /// Each block's global pooling layer, `[2C, channels]`, where it has one.
-    pools: Vec<Option<Packed>>,
+    /// The residual tower, each global pooling layer `[2C, channels]`.
+    blocks: Vec<Block<Conv3x3, Packed>>,
     plan: TilePlan,
-    /// Both heads' 1x1 convolutions: policy channels, then value channels.
-    heads: Packed,
+    /// The output heads' 1x1 convolutions as one: policy channels, then value channels.
+    head_convs: Packed,
     policy_fc: Packed,
     value_fc: Packed,
     value_out: Vec<f32>,
@@ -160,7 +107,7 @@ struct Scratch {
     h: Vec<f32>,
     v: Vec<f32>,
     m: Vec<f32>,
-    heads: Vec<f32>,
+    head_convs: Vec<f32>,
     policy: Vec<f32>,
     value: Vec<f32>,
     logits: Vec<f32>,
@@ -188,7 +135,7 @@ impl CpuNet {
         let planes = c.input.planes;
         let s = &c.size;
         let channels = padded(s.channels);
-        let conv3 = |conv: &HostConv| Conv3x3 {
+        let mut conv3 = |conv: &HostConv| Conv3x3 {
             u: transform_weights(&conv.weight, conv.dims[0], conv.dims[1], channels, channels),
             bias: zero_padded(&conv.bias, channels),
             cin_p: channels,
@@ -202,39 +149,36 @@ impl CpuNet {
             })
             .map(|(o, p, tap)| net.stem.weight[(o * planes + p) * 9 + tap])
             .collect();
-        // Both 1x1 head convolutions as one `[channels, pc + vc]` matrix.
+        // The output heads' 1x1 convolutions as one `[channels, pc + vc]` matrix.
         let (pc, vc) = (s.policy_channels, s.value_channels);
-        let mut heads_w = vec![0.0; channels * (pc + vc)];
+        let mut head_w = vec![0.0; channels * (pc + vc)];
         for i in 0..s.channels {
             for o in 0..pc {
-                heads_w[i * (pc + vc) + o] = net.policy_conv.weight[o * s.channels + i];
+                head_w[i * (pc + vc) + o] = net.policy_conv.weight[o * s.channels + i];
             }
             for o in 0..vc {
-                heads_w[i * (pc + vc) + pc + o] = net.value_conv.weight[o * s.channels + i];
+                head_w[i * (pc + vc) + pc + o] = net.value_conv.weight[o * s.channels + i];
             }
         }
-        let heads_b: Vec<f32> = net
+        let head_b: Vec<f32> = net
             .policy_conv
             .bias
             .iter()
             .chain(&net.value_conv.bias)
             .copied()
             .collect();
-        let linear = |l: &HostLinear| Packed::new(&l.weight, &l.bias, l.dims[0], l.dims[1]);
+        let mut linear = |l: &HostLinear| Packed::new(&l.weight, &l.bias, l.dims[0], l.dims[1]);
         CpuNet {
             isa,
             config: c,
             channels,
             stem: Packed::new(&stem_w, &net.stem.bias, 9 * planes, s.channels),
             neighbours: neighbours(c.input.height, c.input.width),
-            blocks: net
-                .blocks
-                .iter()
-                .map(|(a, b)| (conv3(a), conv3(b)))
+            blocks: (net.blocks.iter())
+                .map(|b| b.map_layers(&mut conv3, &mut linear))
                 .collect(),
-            pools: (net.pools.iter()).map(|p| p.as_ref().map(linear)).collect(),
             plan: TilePlan::new(c.input.height, c.input.width),
-            heads: Packed::new(&heads_w, &heads_b, channels, pc + vc),
+            head_convs: Packed::new(&head_w, &head_b, channels, pc + vc),
             policy_fc: linear(&net.policy_fc),
             value_fc: linear(&net.value_fc),
             value_out: net.value_out.weight.clone(),
@@ -263,7 +207,7 @@ impl CpuNet {
                     #[cfg(target_arch = "x86_64")]
                     // SAFETY: `Isa::Avx2` is only detected on CPUs with AVX2 and FMA.
                     Isa::Avx2 => unsafe { self.chunk_avx2(job, s) },
-                    _ => self.chunk::<super::kernels::Lanes>(job, s),
+                    _ => self.chunk::<kernels::Lanes>(job, s),
                 }
             }
         });
@@ -272,13 +216,13 @@ impl CpuNet {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx512f")]
     fn chunk_avx512(&self, job: Chunk, s: &mut Scratch) {
-        self.chunk::<super::kernels::Zmm>(job, s);
+        self.chunk::<kernels::Zmm>(job, s);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
     fn chunk_avx2(&self, job: Chunk, s: &mut Scratch) {
-        self.chunk::<super::kernels::Ymm2>(job, s);
+        self.chunk::<kernels::Ymm2>(job, s);
     }
 
     /// The forward pass of one chunk.
@@ -296,15 +240,15 @@ impl CpuNet {
         let x = take(&mut s.x, rows * c);
         self.stem::<V>(inputs, m, take(&mut s.gathered, rows * self.stem.k), x);
         let h = take(&mut s.h, rows * c);
-        if let Some((first, _)) = self.blocks.first() {
-            let (v, mm) = first.workspace();
+        if let Some(first) = self.blocks.first() {
+            let (v, mm) = first.a.workspace();
             let mut ws = Workspace {
                 v: take(&mut s.v, v),
                 m: take(&mut s.m, mm),
             };
             let pooled = take(&mut s.pooled, m * 2 * self.config.size.channels);
             let bias = take(&mut s.pool_bias, m * c);
-            for ((a, b), pool) in self.blocks.iter().zip(&self.pools) {
+            for Block { a, b, pool } in &self.blocks {
                 a.forward::<V>(&self.plan, cells, m, x, h, false, &mut ws);
                 if let Some(pool) = pool {
                     self.pool::<V>(pool, h, m, pooled, bias);
@@ -312,14 +256,14 @@ impl CpuNet {
                 b.forward::<V>(&self.plan, cells, m, h, x, true, &mut ws);
             }
         }
-        let heads = take(&mut s.heads, rows * self.heads.cols);
-        self.heads.apply::<V>(x, c, rows, heads);
-        bias_relu::<V>(heads, rows, &self.heads.bias, true);
+        let heads = take(&mut s.head_convs, rows * self.head_convs.cols);
+        self.head_convs.apply::<V>(x, c, rows, heads);
+        bias_relu::<V>(heads, rows, &self.head_convs.bias, true);
         let size = &self.config.size;
         let (pc, vc) = (size.policy_channels, size.value_channels);
         let policy = take(&mut s.policy, m * cells * pc);
         let value = take(&mut s.value, m * cells * vc);
-        for (r, row) in heads.chunks_exact(self.heads.cols).enumerate() {
+        for (r, row) in heads.chunks_exact(self.head_convs.cols).enumerate() {
             policy[r * pc..(r + 1) * pc].copy_from_slice(&row[..pc]);
             value[r * vc..(r + 1) * vc].copy_from_slice(&row[pc..pc + vc]);
         }
@@ -345,7 +289,7 @@ impl CpuNet {
         }
     }
 
-    /// Global pooling ([`super::NetSize::global_pooling`]): each of the `m` positions' channel
+    /// Global pooling ([`crate::network::NetSize::global_pooling`]): each of the `m` positions' channel
     /// means and maxes over its cells in `h` go through `pool`, whose output is added to every
     /// cell of that position (padded channels get zero: `pool`'s padded columns are zero).
     #[inline(always)]
@@ -427,7 +371,7 @@ fn bias_relu<V: Vector>(data: &mut [f32], rows: usize, bias: &[f32], relu: bool)
 }
 
 /// For each cell of a `height x width` board, its 3x3 neighbourhood in (dy, dx) order, the
-/// order [`super::layers`] gathers in (`u32::MAX` off the board).
+/// order [`crate::network::layers`] gathers in (`u32::MAX` off the board).
 fn neighbours(height: usize, width: usize) -> Vec<[u32; 9]> {
     let (h, w) = (height as isize, width as isize);
     (0..h * w)
