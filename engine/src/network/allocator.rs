@@ -2,8 +2,8 @@
 //!
 //! A forward or training pass allocates and frees many buffers of hundreds of kilobytes to a few
 //! megabytes. glibc serves those from fresh `mmap`s and returns them on free (or trims them off
-//! the heap), so every pass page-faults its memory in again; measured on the CPU backend this
-//! costs about 15% of a training step. Raising the thresholds keeps freed memory for reuse.
+//! the heap), so every pass page-faults its memory in again (its cost is in
+//! `docs/performance.md`). Raising the thresholds keeps freed memory for reuse.
 
 /// Makes glibc keep freed memory for reuse instead of unmapping it (process-wide; a no-op on
 /// other platforms). Call once at startup in programs that train or run networks.
