@@ -166,7 +166,7 @@ fn bench_inference(
     let config = trainer.net().config;
     let flops = config.flops_per_position() as f64;
     let device = Device::flex();
-    let fused: InferenceNet = trainer.network();
+    let kernels: InferenceNet = trainer.network();
     let tensors = InferenceNet::tensor_program(trainer.net(), &device);
     let plain: Net = trainer.net().valid();
     if !csv {
@@ -185,8 +185,8 @@ fn bench_inference(
             std::hint::black_box(net.predict_threads(&inputs, batch, threads));
         };
         for (what, net, threads) in [
-            ("rzero-t1", &fused, 1),
-            ("rzero-t2", &fused, 2),
+            ("rzero-t1", &kernels, 1),
+            ("rzero-t2", &kernels, 2),
             ("tensors-t1", &tensors, 1),
             ("tensors-t2", &tensors, 2),
         ] {
@@ -196,7 +196,7 @@ fn bench_inference(
                 measure(budget, batch, || predict(net, threads)),
             );
         }
-        let workers = measure_workers(budget, batch, 2, || predict(&fused, 1));
+        let workers = measure_workers(budget, batch, 2, || predict(&kernels, 1));
         line("rzero-2workers", batch, workers);
         if csv {
             continue;

@@ -2,8 +2,8 @@
 //! batch norm merged into the convolutions) and run by one of two peer backends, picked by
 //! device (KataGo's `nninterface.h`):
 //!
-//! - [`cpu`]: rzero's own kernels, the folded weights packed once for them (the CPU device);
-//! - [`tensors`]: the folded net as a Burn tensor program on the device the weights live on
+//! - `cpu`: rzero's own kernels, the folded weights packed once for them (the CPU device);
+//! - `tensors`: the folded net as a Burn tensor program on the device the weights live on
 //!   (every other device: wgpu, CUDA, ROCm).
 //!
 //! [`InferenceNet`] dispatches to them. The auxiliary heads, which only analysis asks for,
