@@ -67,7 +67,11 @@ impl<G: Game> Iterate<G> for FakeIterations {
     fn save_checkpoint(&self, dir: &Path) -> Result<(), IterationError> {
         fs::write(dir.join("model.txt"), "weights").map_err(|e| IterationError::Checkpoint {
             path: dir.to_owned(),
-            source: rzero_engine::network::NetError(e.to_string()),
+            source: rzero_engine::network::NetError::Io {
+                what: "write",
+                path: dir.join("model.txt"),
+                source: e.into(),
+            },
         })
     }
 }
