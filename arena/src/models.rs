@@ -76,7 +76,7 @@ pub const MODELS: &[ShippedModel] = &[
 ];
 
 /// Rollout UCT simulations for about a second per move on one core, by game, for when no
-/// model ships: measured 600,000 connect-four simulations in 1.1 s, 20,000 on 9x9 Go in 0.4 s.
+/// model ships (the measurement: docs/performance.md, "Figures behind the defaults").
 const MCTS_FALLBACK: [(&str, u32); 2] = [("connect4", 500_000), ("go", 40_000)];
 
 /// The strongest shipped model for `game` on its board.

@@ -52,7 +52,7 @@ fn middle_medium_scores_are_exact() {
 
 #[test]
 fn begin_sets_sample_scores_are_exact() {
-    // About 20 s in all: Begin-Hard positions take seconds each, Begin-Easy ones a millisecond.
+    // Samples, not whole sets: Begin-Hard positions are the solver's slowest by far.
     for (set, count) in [("Test_L1_R1", 500), ("Test_L1_R2", 40), ("Test_L1_R3", 3)] {
         check_scores(set, &sample_of(set, count, 0xC4));
     }

@@ -2,8 +2,8 @@
 //! games' positions evaluated there, learns as it does on the CPU, and its final checkpoint,
 //! loaded on the CPU, measures there what the run measured on the GPU. That the preset goes on
 //! to perfect play is shown on the CPU (`scaleout.rs`); that a training step on the GPU is the
-//! CPU's, by `tests/network`. Lavapipe, the CPU's Vulkan device, trains the preset's 2x32 net
-//! at about a second a step on a 2-core machine: the whole preset here took most of CI's time.
+//! CPU's, by `tests/network`. The run is short because lavapipe, the CPU's Vulkan device,
+//! trains slowly (docs/performance.md, "Figures behind the defaults").
 #![cfg(feature = "wgpu")]
 
 use crate::common;

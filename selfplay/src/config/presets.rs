@@ -105,9 +105,8 @@ fn base(name: GameKind, size: usize) -> Config {
 /// Tic-tac-toe: a small network, every search full, about 1,500 samples per iteration. Moves
 /// are drawn from the visits for the first 4 plies with strong root noise, so that the games
 /// reach positions a good player never allows (the optimal-move share is measured on all of
-/// them); values mix in the root value because such games are noisy. Measured: 100 iterations
-/// take about 2 minutes on 2 cores, and the net with a 400-simulation search then plays an
-/// optimal move in all 4,520 positions (98.8% for its raw policy).
+/// them); values mix in the root value because such games are noisy. What 100 iterations reach,
+/// and how long they take: docs/performance.md ("Figures behind the defaults").
 fn tictactoe(size: usize) -> Config {
     let mut c = base(GameKind::TicTacToe, size);
     c.run.iterations = 100;
