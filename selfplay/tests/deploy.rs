@@ -133,6 +133,7 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
             .map(|a| expand(a.as_str().unwrap(), &vars))
             .collect();
         assert_eq!(args[0], role);
+        assert_runs_well(deployment, c, role);
         // The image's entry point is `selfplay`; `--help` after the arguments parses them all
         // (an unknown flag or bad value fails first) and starts nothing.
         let out = Command::new(env!("CARGO_BIN_EXE_selfplay"))
@@ -156,6 +157,50 @@ fn the_manifests_run_the_built_image_with_arguments_selfplay_accepts() {
     }
 }
 
+/// A role's pod asks for resources, runs as the image's unprivileged user, is stopped by SIGTERM
+/// within a bounded grace, and has a liveness probe reading the heartbeat file the role is
+/// told to touch.
+fn assert_runs_well(deployment: &Yaml, c: &Yaml, role: &str) {
+    let pod = &deployment["spec"]["template"]["spec"];
+    let requests = &c["resources"]["requests"];
+    for resource in ["cpu", "memory"] {
+        assert!(requests[resource].as_str().is_some(), "{role}: {resource}");
+    }
+    assert!(
+        c["resources"]["limits"]["memory"].as_str().is_some(),
+        "{role}"
+    );
+    assert_eq!(pod["securityContext"]["runAsNonRoot"].as_bool(), Some(true));
+    assert_eq!(pod["securityContext"]["runAsUser"].as_i64(), Some(10001));
+    let grace = pod["terminationGracePeriodSeconds"].as_i64();
+    assert!(grace.is_some_and(|g| (1..=60).contains(&g)), "{role}");
+    let heartbeat = c["env"]
+        .as_vec()
+        .unwrap()
+        .iter()
+        .find(|e| e["name"].as_str() == Some(rzero_selfplay::scaleout::HEARTBEAT))
+        .and_then(|e| e["value"].as_str())
+        .unwrap_or_else(|| panic!("{role}: no heartbeat file"));
+    let probe = &c["livenessProbe"];
+    let command: Vec<&str> = probe["exec"]["command"]
+        .as_vec()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        command.last().unwrap().contains(heartbeat),
+        "{role}: {command:?}"
+    );
+    assert!(probe["periodSeconds"].as_i64().is_some(), "{role}");
+    let mounted = c["volumeMounts"].as_vec().unwrap().iter().any(|m| {
+        m["mountPath"]
+            .as_str()
+            .is_some_and(|p| heartbeat.starts_with(&format!("{p}/")))
+    });
+    assert!(mounted, "{role}: {heartbeat} is not on a mounted volume");
+}
+
 #[test]
 fn the_dockerfile_ships_the_workspace_binaries() {
     let dockerfile = std::fs::read_to_string(deploy().join("Dockerfile")).unwrap();
@@ -176,7 +221,16 @@ fn the_dockerfile_ships_the_workspace_binaries() {
             "{bin}"
         );
     }
-    assert!(dockerfile.contains("ENTRYPOINT [\"selfplay\"]"));
+    // tini is PID 1, so SIGTERM reaches selfplay (PID 1 itself would ignore it).
+    let entrypoint = "ENTRYPOINT [\"tini\", \"--\", \"selfplay\"]";
+    assert!(dockerfile.contains(entrypoint));
+    // The image without Docker Hub: the same, from a host build.
+    let prebuilt = std::fs::read_to_string(deploy().join("Dockerfile.prebuilt")).unwrap();
+    assert!(prebuilt.contains("COPY selfplay arena play /usr/local/bin/"));
+    assert!(prebuilt.contains(entrypoint));
+    for file in [&dockerfile, &prebuilt] {
+        assert!(file.contains("USER 10001"), "a non-root user");
+    }
 }
 
 /// Whether `object_store`'s builder for the run URL's scheme reads the variable `name` (as
@@ -238,4 +292,59 @@ fn every_store_variant_sets_the_run_and_variables_its_store_reads() {
             }
         }
     }
+}
+
+/// Waits up to 30 s for `file` to appear while `child` runs, then stops the child.
+fn touched_while_running(mut child: std::process::Child, file: &Path) -> bool {
+    let started = std::time::Instant::now();
+    let mut touched = false;
+    while !touched && started.elapsed() < std::time::Duration::from_secs(30) {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        touched = file.exists();
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    touched
+}
+
+#[test]
+fn both_roles_touch_the_heartbeat_file_the_liveness_probes_read() {
+    let scratch = tempfile::tempdir().unwrap();
+    let run = scratch.path().join("run");
+    let run = run.to_str().unwrap();
+    // An actor waiting for a run no learner has created yet still shows it is alive.
+    let actor_beat = scratch.path().join("actor-heartbeat");
+    let actor = Command::new(env!("CARGO_BIN_EXE_selfplay"))
+        .args(["actor", "--run", run, "--threads", "1"])
+        .env(rzero_selfplay::scaleout::HEARTBEAT, &actor_beat)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    assert!(touched_while_running(actor, &actor_beat), "the actor's");
+    // A learner, once it holds the lease (renewed every half second here).
+    let learner_beat = scratch.path().join("learner-heartbeat");
+    let work = scratch.path().join("work");
+    let learner = Command::new(env!("CARGO_BIN_EXE_selfplay"))
+        .args([
+            "learner",
+            "--run",
+            run,
+            "--game",
+            "tictactoe",
+            "--lease-seconds",
+            "2",
+        ])
+        .arg("--work")
+        .arg(&work)
+        .env(rzero_selfplay::scaleout::HEARTBEAT, &learner_beat)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    assert!(
+        touched_while_running(learner, &learner_beat),
+        "the learner's"
+    );
 }

@@ -100,6 +100,7 @@ fn wait_for_config(store: &Store) -> Result<Config, Error> {
             );
             told = true;
         }
+        super::heartbeat();
         std::thread::sleep(WAIT_FOR_RUN);
     }
 }
@@ -165,6 +166,7 @@ impl Actor {
             if job.options.chunks.is_some_and(|n| seq >= n) || job.run_is_over(&budget)? {
                 break;
             }
+            super::heartbeat();
             job.refresh(game, net_config, playing)?;
             if playing.version != version {
                 (version, with_version) = (playing.version, 0);

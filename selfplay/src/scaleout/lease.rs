@@ -217,7 +217,10 @@ fn renew(
             None => renew_checked(store, holder, ttl_ms),
         };
         match renewed {
-            Ok(Renewal::Held(next)) => version = next,
+            Ok(Renewal::Held(next)) => {
+                version = next;
+                super::heartbeat();
+            }
             Ok(Renewal::Lost) => {
                 lost.store(true, Ordering::Relaxed);
                 return;

@@ -56,6 +56,32 @@ pub fn is_actor_id(id: &str) -> bool {
             .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_')
 }
 
+/// The variable naming the file a role touches as a sign of life, for a liveness probe.
+pub const HEARTBEAT: &str = "RZERO_HEARTBEAT";
+
+/// Touches the file `$RZERO_HEARTBEAT` names (when set), at most once a second: the learner
+/// on each renewal of its lease, an actor each time it has read the run's state (or looked
+/// for a run not created yet).
+pub(crate) fn heartbeat() {
+    use std::sync::Mutex;
+    use std::time::{Duration, Instant};
+    static LAST: Mutex<Option<Instant>> = Mutex::new(None);
+    let Some(path) = std::env::var_os(HEARTBEAT) else {
+        return;
+    };
+    let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+    if last.is_some_and(|t| t.elapsed() < Duration::from_secs(1)) {
+        return;
+    }
+    let first = last.is_none();
+    *last = Some(Instant::now());
+    if let Err(e) = std::fs::write(&path, format!("{}\n", now_ms()))
+        && first
+    {
+        eprintln!("selfplay: warning: cannot write {HEARTBEAT} {path:?}: {e}");
+    }
+}
+
 /// Milliseconds since the Unix epoch.
 pub(crate) fn now_ms() -> u64 {
     std::time::SystemTime::now()
