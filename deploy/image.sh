@@ -18,6 +18,7 @@ scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 
 if ! podman image exists "$base"; then
+  # shellcheck disable=SC2016 # $1 is the hook's, not ours
   # minbase with CA certificates (for https stores), tini (PID 1) and passwd (useradd);
   # no manuals, documentation or translations.
   mmdebstrap --variant=minbase --include=ca-certificates,tini,passwd \

@@ -121,9 +121,10 @@ check_run "$run_dir" 8 3
 checkpoint=$(cat "$run_dir/latest")
 # The judge: arena in the image, the run read-only.
 mkdir -m 777 "$tmp/judge"
+arena_args "/data/checkpoints/$checkpoint" /out/results.jsonl
 # shellcheck disable=SC2086
 podman run $flags --rm --label "$tag" --network none -v "$run_dir:/data:ro" -v "$tmp/judge:/out" \
-  --entrypoint arena "$image" $(arena_args "/data/checkpoints/$checkpoint" /out/results.jsonl) >&2
+  --entrypoint arena "$image" "${ARENA_ARGS[@]}" >&2
 check_perfect_play "$tmp/judge/results.jsonl"
 [ "$probes" = ok ] || fail "liveness probe: $probes (no heartbeat file)"
 log "containers: passed in $SECONDS s"

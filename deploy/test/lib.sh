@@ -1,4 +1,5 @@
-# What deploy/test/containers.sh and slurm.sh share: the binaries, s3s-fs, the test run's
+# shellcheck shell=bash disable=SC2034
+# What deploy/test/containers.sh, slurm.sh and sizing.sh share: the binaries, s3s-fs, the test run's
 # configuration, waiting on a run and judging it. Sourced, not run.
 
 # The tic-tac-toe preset, 8 iterations of 200 games (it plays perfectly from its 5th),
@@ -135,7 +136,7 @@ print("perfect play: 20 of 20 games drawn against the solver")
 PY
 }
 
-# The arena arguments of that match, for the run's final checkpoint CHECKPOINT_DIR.
+# ARENA_ARGS: the arena arguments of that match, for the checkpoint $1, results to $2.
 arena_args() {
-  echo "--game tictactoe --players az:$1:sims=400 solver --gauntlet --games 20 --out $2"
+  ARENA_ARGS=(--game tictactoe --players "az:$1:sims=400" solver --gauntlet --games 20 --out "$2")
 }

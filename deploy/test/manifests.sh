@@ -21,13 +21,15 @@ fi
 validate() { "$venv/bin/kubernetes-validate" --strict --quiet -k "$version" "$@"; }
 # kustomization.yaml is kustomize's, not the API's (selfplay/tests/deploy.rs checks it lists
 # every manifest).
-manifests=$(ls deploy/k8s/*.yaml deploy/cloud/*.yaml | grep -v kustomization.yaml)
-# shellcheck disable=SC2086
-validate $manifests
+manifests=()
+for file in deploy/k8s/*.yaml deploy/cloud/*.yaml; do
+  [ "$(basename "$file")" = kustomization.yaml ] || manifests+=("$file")
+done
+validate "${manifests[@]}"
 sed 's/periodSeconds:/periodSecond:/' deploy/k8s/learner.yaml >"$tmp/misspelt.yaml"
 if validate "$tmp/misspelt.yaml" >/dev/null 2>&1; then
   echo "manifests: a misspelt field passed validation" >&2
   exit 1
 fi
-count=$(cat $manifests | grep -c '^kind:')
-echo "manifests: $count resources in $(echo $manifests | wc -w) files valid against Kubernetes $version"
+count=$(cat "${manifests[@]}" | grep -c '^kind:')
+echo "manifests: $count resources in ${#manifests[@]} files valid against Kubernetes $version"

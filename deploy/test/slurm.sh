@@ -23,6 +23,7 @@ tmp=$(mktemp -d)
 pids=()
 cleanup() {
   if [ -n "${SLURM_CONF:-}" ] && [ -n "${jobs_submitted:-}" ]; then
+    # shellcheck disable=SC2086
     scancel $jobs_submitted 2>/dev/null || true
   fi
   local pid
@@ -41,6 +42,7 @@ trap 'exit 130' INT TERM
 mkdir -m 700 "$tmp/munge"
 dd if=/dev/urandom of="$tmp/munge/key" bs=1024 count=1 status=none
 chmod 400 "$tmp/munge/key"
+# shellcheck disable=SC2094
 munged --force --key-file "$tmp/munge/key" --socket "$tmp/munge/socket" \
   --pid-file "$tmp/munge/pid" --log-file "$tmp/munge/log" --seed-file "$tmp/munge/seed" \
   --foreground 2>>"$tmp/munge/log" &
@@ -134,7 +136,7 @@ grep -q "the run is over" "$tmp/logs/rzero-actor-${actors}_1.out" || fail "actor
 
 check_run "$tmp/run" 8 2
 checkpoint=$(cat "$tmp/run/latest")
-# shellcheck disable=SC2046
-"$bin/arena" $(arena_args "$tmp/run/checkpoints/$checkpoint" "$tmp/results.jsonl") >&2
+arena_args "$tmp/run/checkpoints/$checkpoint" "$tmp/results.jsonl"
+"$bin/arena" "${ARENA_ARGS[@]}" >&2
 check_perfect_play "$tmp/results.jsonl"
 log "slurm: passed in $SECONDS s"
