@@ -51,7 +51,8 @@ for _ in $(seq 50); do [ -S "$tmp/munge/socket" ] && break; sleep 0.1; done
 [ -S "$tmp/munge/socket" ] || fail "munged did not start: $(cat "$tmp/munge/log")"
 
 # The cluster: this machine as its only node, on two free ports of 127.0.0.1. The node's CPUs
-# and memory are declared (config_overrides) so that the learner and both actors run at once.
+# and memory are declared (config_overrides, 4 CPUs on 2 cores) so that the learner and both
+# actors run at once with the scripts' own requests (2 CPUs and 1 each).
 node=$(hostname -s)
 mkdir -p "$tmp/state" "$tmp/spool" "$tmp/logs"
 export SLURM_CONF=$tmp/slurm.conf
@@ -107,8 +108,8 @@ printf '%s' "$RUN_CONFIG" >"$tmp/config.toml"
 export RZERO_RUN=file://$tmp/run RZERO_CONFIG=$tmp/config.toml RZERO_BIN=$bin
 export RZERO_LEARNER_ARGS="--lease-seconds 4" RZERO_ACTOR_ARGS="--games 25"
 started=$SECONDS
-learner=$(sbatch --parsable -c 1 --mem 1G -D "$tmp/logs" deploy/slurm/learner.sbatch)
-actors=$(sbatch --parsable --array=1-2 --mem 512M -D "$tmp/logs" deploy/slurm/actors.sbatch)
+learner=$(sbatch --parsable -D "$tmp/logs" deploy/slurm/learner.sbatch)
+actors=$(sbatch --parsable --array=1-2 -D "$tmp/logs" deploy/slurm/actors.sbatch)
 jobs_submitted="$learner $actors"
 log "submitted learner job $learner and actor array $actors (tasks 1-2)"
 # Fails once a job has failed or the node has gone down.
