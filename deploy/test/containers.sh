@@ -25,7 +25,7 @@ flags=${PODMAN_FLAGS---runtime runc --ulimit nofile=1024:1024 --ulimit nproc=100
 image=${RZERO_IMAGE:-rzero:0.1.0}
 deploy/image.sh "$bin" >&2
 # shellcheck disable=SC2086
-uid=$(podman run $flags --rm --entrypoint id "$image" -u)
+uid=$(podman run $flags --network none --rm --entrypoint id "$image" -u)
 [ "$uid" = 10001 ] || fail "the image runs as uid $uid"
 
 tmp=$(mktemp -d)
