@@ -79,7 +79,11 @@ alive() {
 # Waits for container $1 to exit; fails unless it exited 0.
 finished() {
   local code
-  code=$(timeout 600 podman wait "$tag-$1") || fail "$1 did not finish"
+  # In the background, so that an interrupt is handled at once (bash defers its traps while
+  # a foreground command runs).
+  timeout 600 podman wait "$tag-$1" >"$tmp/$1.exit" &
+  wait $! || fail "$1 did not finish"
+  code=$(cat "$tmp/$1.exit")
   [ "$code" = 0 ] || { podman logs "$tag-$1" 2>&1 | tail -20 >&2; fail "$1 exited $code"; }
   log "$1 finished"
 }
