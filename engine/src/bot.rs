@@ -4,7 +4,7 @@
 use rand::SeedableRng;
 use rand::rngs::SmallRng;
 
-use crate::evaluators::{Evaluator, Heads, RolloutEvaluator};
+use crate::evaluators::{AuxiliaryHeads, Evaluator, RolloutEvaluator};
 use crate::game::{Action, Game};
 use crate::minimax::{Minimax, MinimaxError};
 use crate::search::{Search, SearchConfig, SearchError, SearchResult};
@@ -80,7 +80,7 @@ pub trait Bot<G: Game>: Send {
 
     /// Its network's auxiliary heads on each of `positions` (see [`Evaluator::heads`]); `None`
     /// for a bot without them.
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
         let _ = positions;
         None
     }
@@ -223,8 +223,8 @@ impl<G: Game, E: Evaluator<G> + Send> Bot<G> for MctsBot<G, E> {
         Some(self.search_and_choose(game, go_on))
     }
 
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
-        self.evaluator.heads(positions)
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
+        self.evaluator.auxiliary_heads(positions)
     }
 }
 

@@ -40,6 +40,6 @@ pub mod symmetry;
 pub mod td;
 pub mod zobrist;
 
-pub use evaluators::{Evaluator, Heads};
+pub use evaluators::{AuxiliaryHeads, Evaluator};
 pub use game::{Action, Game, NotationError, Player, Shape, Status, legal_mask, parse_legal};
 pub use symmetry::Symmetry;

@@ -29,7 +29,7 @@ use std::io::{self, Write};
 use std::time::{Duration, Instant};
 
 use rzero_engine::search::{MoveStats, Search};
-use rzero_engine::{Game, Heads, Player};
+use rzero_engine::{AuxiliaryHeads, Game, Player};
 
 use super::error::GtpError;
 use super::protocol::{parse_color, response};
@@ -205,7 +205,10 @@ impl HeadView {
     /// and the position after each of its legal moves, whose side to move is the opponent. Asks
     /// about `game` alone first, so a player without heads costs nothing more. The ownership
     /// head's cells are row by row from the bottom, as Go's actions are.
-    pub fn of<G: Game>(game: &G, mut heads: impl FnMut(&[G]) -> Option<Vec<Heads>>) -> HeadView {
+    pub fn of<G: Game>(
+        game: &G,
+        mut heads: impl FnMut(&[G]) -> Option<Vec<AuxiliaryHeads>>,
+    ) -> HeadView {
         let root = heads(std::slice::from_ref(game)).and_then(|h| h.into_iter().next());
         let Some(root) = root else {
             return HeadView::default();

@@ -31,7 +31,7 @@ impl<G: ArenaGame> Server<G> {
         if self.options.dead_stones != DeadStones::Ownership {
             return None;
         }
-        let heads = self.engine.heads(std::slice::from_ref(game))?;
+        let heads = self.engine.auxiliary_heads(std::slice::from_ref(game))?;
         let owners = heads.into_iter().next()?.ownership?;
         let sign = f32::from(game.to_move().sign());
         Some(owners.into_iter().map(|o| sign * o).collect())

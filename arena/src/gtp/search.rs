@@ -33,7 +33,7 @@ impl<G: ArenaGame> Server<G> {
             }
         };
         let heads = match self.analysed(request.player) {
-            Ok(game) => HeadView::of(&game, |positions| self.engine.heads(positions)),
+            Ok(game) => HeadView::of(&game, |positions| self.engine.auxiliary_heads(positions)),
             Err(_) => HeadView::default(),
         };
         let mut stream = Stream::new(out, id, &request, heads);

@@ -18,7 +18,7 @@ use rzero_engine::evaluators::RolloutEvaluator;
 use rzero_engine::network::burn::tensor::Device;
 use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
 use rzero_engine::td::{TdBot, ValueTable};
-use rzero_engine::{Action, Game, Heads, Status};
+use rzero_engine::{Action, AuxiliaryHeads, Game, Status};
 
 use crate::games::ArenaGame;
 use crate::gtp::client::GtpPlayer;
@@ -162,8 +162,8 @@ impl<G: Game> Contestant<G> for BotPlayer<G> {
         Some(searched.map(|_| ()).map_err(Failure::from))
     }
 
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
-        self.bot().ok()?.heads(positions)
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
+        self.bot().ok()?.auxiliary_heads(positions)
     }
 }
 

@@ -11,7 +11,7 @@ use rzero_engine::network::checkpoint::{self, META_FILE};
 use rzero_engine::network::{EvalOptions, InferenceNet, NetEvaluator, SymmetryUse};
 use rzero_engine::run::RunDir;
 use rzero_engine::search::{Algorithm, Budget, Search, SearchConfig};
-use rzero_engine::{Action, Game, Heads};
+use rzero_engine::{Action, AuxiliaryHeads, Game};
 
 use super::error::PlayerError;
 use crate::games::ArenaGame;
@@ -191,12 +191,12 @@ impl<G: Game> Bot<G> for ForNetwork<G> {
             .choose_watched(&game.for_network(&self.trained), go_on)
     }
 
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
         let seen: Vec<G> = positions
             .iter()
             .map(|p| p.for_network(&self.trained))
             .collect();
-        self.bot.heads(&seen)
+        self.bot.auxiliary_heads(&seen)
     }
 }
 
@@ -244,7 +244,7 @@ impl<G: Game> Bot<G> for PolicyBot<G> {
         })
     }
 
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
-        self.evaluator.heads(positions)
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
+        self.evaluator.auxiliary_heads(positions)
     }
 }

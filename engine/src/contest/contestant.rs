@@ -4,7 +4,7 @@
 use std::time::Duration;
 
 use crate::bot::{Bot, BotError, Decision};
-use crate::evaluators::Heads;
+use crate::evaluators::AuxiliaryHeads;
 use crate::game::{Action, Game};
 use crate::search::Search;
 
@@ -93,7 +93,7 @@ pub trait Contestant<G: Game> {
     }
     /// Its network's auxiliary heads on each of `positions` ([`Bot::heads`]); `None` for a
     /// player without them.
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
         let _ = positions;
         None
     }
@@ -137,7 +137,7 @@ impl<G: Game> Contestant<G> for BotSeat<'_, G> {
         Some(chosen.map(Turn::Play).map_err(Failure::from))
     }
 
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
-        self.0.heads(positions)
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
+        self.0.auxiliary_heads(positions)
     }
 }

@@ -24,7 +24,7 @@ pub trait Evaluator<G: Game> {
     /// What KataGo's auxiliary heads predict for each of `positions` (finished ones included):
     /// `None`, the default, for an evaluator without them. Off the search's hot path: GTP's
     /// analysis and `final_status_list` ask for it, a few positions at a time.
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
         let _ = positions;
         None
     }
@@ -32,7 +32,7 @@ pub trait Evaluator<G: Game> {
 
 /// A network's auxiliary predictions for one position, for the side to move.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct Heads {
+pub struct AuxiliaryHeads {
     /// Each cell's final owner in [-1, 1] (1: the side to move), in the encoding's cell order
     /// (Go: action order); `None` without an ownership head.
     pub ownership: Option<Vec<f32>>,

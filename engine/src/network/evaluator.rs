@@ -3,7 +3,7 @@
 use rand::rngs::SmallRng;
 use rand::{Rng, SeedableRng};
 
-use crate::evaluators::{Evaluator, Heads};
+use crate::evaluators::{AuxiliaryHeads, Evaluator};
 use crate::game::{Action, Game};
 use crate::symmetry::Symmetry;
 
@@ -233,7 +233,7 @@ impl<G: Game> Evaluator<G> for NetEvaluator<G> {
 
     /// The network's ownership and score heads on each position as it stands (no symmetry,
     /// no cache: analysis asks for a few positions at a time).
-    fn heads(&mut self, positions: &[G]) -> Option<Vec<Heads>> {
+    fn auxiliary_heads(&mut self, positions: &[G]) -> Option<Vec<AuxiliaryHeads>> {
         let len = self.scratch.len();
         self.input.resize(positions.len() * len, 0.0);
         for (pos, dst) in positions.iter().zip(self.input.chunks_exact_mut(len)) {

@@ -24,7 +24,7 @@ use super::config::NetConfig;
 use super::desc::HostNet;
 use super::device::is_cpu;
 use super::model::Net;
-use crate::evaluators::Heads;
+use crate::evaluators::AuxiliaryHeads;
 
 /// The network in inference form (eval-mode batch norm folded in), on one backend. Cheap to
 /// clone: the weights are shared.
@@ -149,7 +149,7 @@ impl InferenceNet {
 
     /// The auxiliary heads' predictions for `n` encoded positions (laid out as for
     /// [`InferenceNet::predict`]), the score in points; `None` for a net without those heads.
-    pub fn auxiliary_heads(&self, inputs: &[f32], n: usize) -> Option<Vec<Heads>> {
+    pub fn auxiliary_heads(&self, inputs: &[f32], n: usize) -> Option<Vec<AuxiliaryHeads>> {
         let program = self.auxiliary.as_ref()?;
         let device = match &self.backend {
             Backend::Cpu(_) => Device::flex(),

@@ -4,7 +4,7 @@
 
 use burn::tensor::{Device, Tensor, TensorData};
 
-use crate::evaluators::Heads;
+use crate::evaluators::AuxiliaryHeads;
 use crate::network::desc::{HostConv, HostLinear, HostNet, Layers};
 use crate::network::layers::{RowConv, RowLinear, Taps, host_vec, input_rows, weight_matrix};
 
@@ -125,7 +125,12 @@ impl TensorNet {
 
     /// [`super::InferenceNet::auxiliary_heads`]: ownership and the score head (trained on the
     /// margin over the board's cells, so scaled back to points).
-    pub fn auxiliary_heads(&self, inputs: &[f32], n: usize, device: &Device) -> Vec<Heads> {
+    pub fn auxiliary_heads(
+        &self,
+        inputs: &[f32],
+        n: usize,
+        device: &Device,
+    ) -> Vec<AuxiliaryHeads> {
         let net = &self.layers;
         let s = net.config.input;
         let cells = s.cells();
@@ -137,7 +142,7 @@ impl TensorNet {
             .and_then(|hidden| net.score(hidden))
             .map(host_vec);
         (0..n)
-            .map(|i| Heads {
+            .map(|i| AuxiliaryHeads {
                 ownership: ownership
                     .as_ref()
                     .map(|o| o[i * cells..(i + 1) * cells].to_vec()),
